@@ -16,3 +16,8 @@ foreach(part meshing solver)
 endforeach()
 # mutual.cmake: the coupled store + aircraft solve (mutual interference, issue 6 item 5).
 include(${CMAKE_CURRENT_SOURCE_DIR}/mutual.cmake OPTIONAL)
+# The cluster (treecode) far field of the mutual step's coupling blocks (issue 6 item 6):
+# plain Eigen + OpenMP over panel/influence; -O3 as coupled_solver.cpp (its hot loops).
+target_sources(storesep_panel PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cluster_field.cpp)
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/cluster_field.cpp PROPERTIES
+  COMPILE_OPTIONS "-O3;-Wno-maybe-uninitialized")

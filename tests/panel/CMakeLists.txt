@@ -4,3 +4,5 @@ foreach(part meshing solver)
     add_subdirectory(${part})
   endif()
 endforeach()
+# The cluster (treecode) far field of the mutual step's coupling blocks (issue 6 item 6).
+add_subdirectory(cluster)
