@@ -16,6 +16,7 @@
 #endif
 
 #include "core/error.h"
+#include "panel/cluster_field.h"
 #include "panel/influence.h"
 
 namespace storesep::panel {
@@ -354,6 +355,41 @@ int gmres(const Apply& apply, const Precond& precond, const Eigen::VectorXd& b, 
   }
 }
 
+// ---- The cluster (treecode) step: a set's singularities and a block's rows -----------------
+
+ClusterSources clusterSources(const PanelSet& s) {
+  ClusterSources c;
+  c.panels = s.panels;
+  c.sigma = s.sigma;
+  c.wake = s.wake;
+  c.wake_upper = s.wake_upper;
+  c.wake_lower = s.wake_lower;
+  c.wake_sign = s.wake_sign;
+  return c;
+}
+
+// The rows of a block on dst's collocation points as assembleBlock forms them: thick rows the
+// potential, thin rows the normal velocity; with image, each row also at its mirrored point
+// with the mirrored normal (mirrorY(v(mirrorY p)) . n = v(mirrorY p) . mirrorY(n)).
+std::vector<ClusterBlock::Target> clusterTargets(const PanelSet& dst, bool image) {
+  std::vector<ClusterBlock::Target> t;
+  t.reserve(static_cast<std::size_t>(dst.size()) * (image ? 2 : 1));
+  for (int i = 0; i < dst.size(); ++i) {
+    ClusterBlock::Target a;
+    a.point = dst.panels[i].centroid;
+    a.normal = dst.panels[i].normal;
+    a.neumann = dst.thin[i] != 0;
+    a.row = i;
+    t.push_back(a);
+    if (image) {
+      a.point = mirrorY(a.point);
+      a.normal = mirrorY(a.normal);
+      t.push_back(a);
+    }
+  }
+  return t;
+}
+
 }  // namespace
 
 // ---- combineMeshes / transformMesh ---------------------------------------------------------
@@ -445,13 +481,38 @@ struct CoupledSystem::Impl {
   } att;
   bool attitude_invariant = false;
   Eigen::VectorXd warm;  // last store solution (solver frame, per unit speed)
+  // The aircraft's cluster tree (geometry and source moments: once per flight condition and
+  // cluster options), built at the first cluster step.
+  std::unique_ptr<ClusterTree> aircraft_tree;
+  double aircraft_tree_theta = 0.0;
+  const ClusterTree& aircraftTree();
+  ClusterOptions clusterOptions() const;
 
   PanelSet posedStoreSet(const Eigen::Isometry3d& T, PanelMesh* posed_out) const;
   void prepareAttitude(const Eigen::Matrix3d& R, const PanelSet& store);
   // mu_a: the aircraft's solution (nullptr: the store alone); T: the store's pose.
+  // fields (cluster step): the aircraft's and the store's solved fields by the treecode, in
+  // place of the direct sums over their panels.
   void storeSurface(const PanelSet& store, const Eigen::VectorXd& mu_s, const Eigen::VectorXd* mu_a,
-                    const Eigen::Isometry3d& T, CoupledSolution& out) const;
+                    const Eigen::Isometry3d& T, CoupledSolution& out,
+                    const std::pair<const ClusterField*, const ClusterField*>& fields = {nullptr, nullptr}) const;
 };
+
+ClusterOptions CoupledSystem::Impl::clusterOptions() const {
+  ClusterOptions co;
+  co.theta = options.cluster_theta;
+  co.order = options.cluster_order;
+  return co;
+}
+
+const ClusterTree& CoupledSystem::Impl::aircraftTree() {
+  if (!aircraft_tree || aircraft_tree_theta != options.cluster_theta ||
+      aircraft_tree->options().order != options.cluster_order) {
+    aircraft_tree = std::make_unique<ClusterTree>(clusterSources(aircraft), clusterOptions(), threads);
+    aircraft_tree_theta = options.cluster_theta;
+  }
+  return *aircraft_tree;
+}
 
 CoupledSystem::~CoupledSystem() = default;
 CoupledSystem::CoupledSystem(CoupledSystem&&) noexcept = default;
@@ -478,6 +539,12 @@ CoupledSystem::CoupledSystem(const PanelMesh& aircraft, const PanelMesh& store,
     throw core::InputError(core::SourceLoc{}, "mutual",
                            "far_field_factor must be >= 0, tolerance > 0, max_iterations and "
                            "restart >= 1");
+  if (!(options.cluster_theta >= 0.0 && options.cluster_theta < 1.0) || options.cluster_order < 0 ||
+      options.cluster_order > 2)
+    throw core::InputError(core::SourceLoc{}, "mutual",
+                           fmt::format("cluster_theta must be in [0, 1) (0: assembled blocks; got {}) and "
+                                       "cluster_order 0, 1 or 2 (got {})",
+                                       options.cluster_theta, options.cluster_order));
   checkMesh(aircraft, "aircraft panel mesh");
   checkMesh(store, "store panel mesh");
   for (const auto& c : store.components)
@@ -691,14 +758,19 @@ void CoupledSystem::Impl::prepareAttitude(const Eigen::Matrix3d& R, const PanelS
 // frame, so the force per unit q comes out with rho = 2 (q = rho V^2 / 2 = 1).
 void CoupledSystem::Impl::storeSurface(const PanelSet& store, const Eigen::VectorXd& mu_s,
                                        const Eigen::VectorXd* mu_a, const Eigen::Isometry3d& T,
-                                       CoupledSolution& out) const {
+                                       CoupledSolution& out,
+                                       const std::pair<const ClusterField*, const ClusterField*>& fields) const {
   const int m = store.size();
   out.store_cp.resize(m);
   const double beta2 = st.beta * st.beta;
   const bool image = mu_a != nullptr && aircraft_mesh.symmetric_y0;
   // The perturbation velocity of the whole solved problem at a stretched point.
-  auto storeVelocity = [&](const Eigen::Vector3d& q) { return setVelocity(store, mu_s, q, kv_store, image); };
-  auto aircraftVelocity = [&](const Eigen::Vector3d& q) {
+  auto storeVelocity = [&](const Eigen::Vector3d& q) -> Eigen::Vector3d {
+    if (fields.second) return fields.second->velocity(q, kv_store, image);
+    return setVelocity(store, mu_s, q, kv_store, image);
+  };
+  auto aircraftVelocity = [&](const Eigen::Vector3d& q) -> Eigen::Vector3d {
+    if (fields.first) return fields.first->velocity(q, kv_aircraft, image);
     return setVelocity(aircraft, *mu_a, q, kv_aircraft, image);
   };
   detail::StretchedVelocity total = storeVelocity, onset;
@@ -788,12 +860,27 @@ CoupledSolution CoupledSystem::solve(const Eigen::Isometry3d& T) {
   Eigen::VectorXd r_s = -(im.att.D_src * store.sigma);
   addThinFreeStream(store, im.st.e, r_s);
   Eigen::MatrixXd B, C, E;
-  {
+  // The cluster step (CoupledOptions::cluster_theta): B and C as treecode operators on this
+  // pose's rows (panel/cluster_field.h), their source terms into the right-hand sides.
+  const bool cluster = im.options.cluster_theta > 0.0 && im.options.method == CoupledMethod::Gmres;
+  std::unique_ptr<ClusterTree> store_tree;
+  std::unique_ptr<ClusterBlock> b_op, c_op;
+  if (cluster) {
+    const ClusterTree& aircraft_tree = im.aircraftTree();
+    store_tree = std::make_unique<ClusterTree>(clusterSources(store), im.clusterOptions(), im.threads);
+    b_op = std::make_unique<ClusterBlock>(*store_tree, clusterTargets(im.aircraft, sym), n, im.ko_store, im.threads);
+    c_op = std::make_unique<ClusterBlock>(aircraft_tree, clusterTargets(store, sym), m, im.ko_store, im.threads);
+    r_a -= b_op->sourceTerm();
+    r_s -= c_op->sourceTerm();
+  } else {
     BlockParts parts;
     parts.panels_image = parts.wake_image = sym;
     assembleBlock(im.aircraft, store, parts, im.ko_store, im.threads, B, &r_a, nullptr);
     assembleBlock(store, im.aircraft, parts, im.ko_store, im.threads, C, &r_s, nullptr);
   }
+  // Products with the coupling blocks, assembled or by the treecode.
+  auto timesB = [&](const Eigen::VectorXd& x) -> Eigen::VectorXd { return cluster ? b_op->apply(x) : Eigen::VectorXd(B * x); };
+  auto timesC = [&](const Eigen::VectorXd& x) -> Eigen::VectorXd { return cluster ? c_op->apply(x) : Eigen::VectorXd(C * x); };
   const bool has_e = sym;
   if (has_e) {
     BlockParts parts;
@@ -801,7 +888,7 @@ CoupledSolution CoupledSystem::solve(const Eigen::Isometry3d& T) {
     parts.panels_image = parts.wake_image = true;
     assembleBlock(store, store, parts, im.ko_store, im.threads, E, &r_s, nullptr);
   }
-  if (!B.allFinite() || !C.allFinite() || (has_e && !E.allFinite()))
+  if (!B.allFinite() || !C.allFinite() || (has_e && !E.allFinite()) || !r_a.allFinite() || !r_s.allFinite())
     throw core::ComputeError("a coupling influence between the store and the aircraft is not "
                              "finite: the store touches or crosses the aircraft's panels");
   out.assembly_s = secondsSince(t0) - out.store_block_s;
@@ -810,11 +897,11 @@ CoupledSolution CoupledSystem::solve(const Eigen::Isometry3d& T) {
   Eigen::setNbThreads(n < 1500 ? 1 : im.threads);
   const Eigen::VectorXd ainv_ra = im.lu_a.solve(r_a);
   // Reduced store equations: (D+W+E) x_s - C A^-1 B x_s = r_s - C A^-1 r_a.
-  const Eigen::VectorXd g = r_s - C * ainv_ra;
+  const Eigen::VectorXd g = r_s - timesC(ainv_ra);
   Eigen::VectorXd mu_s;
   if (im.options.method == CoupledMethod::Gmres) {
     auto apply = [&](const Eigen::VectorXd& x) -> Eigen::VectorXd {
-      Eigen::VectorXd y = im.att.DW * x - C * im.lu_a.solve(B * x);
+      Eigen::VectorXd y = im.att.DW * x - timesC(im.lu_a.solve(timesB(x)));
       if (has_e) y.noalias() += E * x;
       return y;
     };
@@ -836,13 +923,20 @@ CoupledSolution CoupledSystem::solve(const Eigen::Isometry3d& T) {
     Eigen::PartialPivLU<Eigen::MatrixXd> lu_s(S);
     mu_s = lu_s.solve(g);
   }
-  const Eigen::VectorXd mu_a = ainv_ra - im.lu_a.solve(B * mu_s);
+  const Eigen::VectorXd mu_a = ainv_ra - im.lu_a.solve(timesB(mu_s));
   if (!mu_a.allFinite() || !mu_s.allFinite())
     throw core::ComputeError("the coupled store/aircraft solution contains NaN: the system is singular");
   im.warm = mu_s;
   out.solve_s = secondsSince(ts);
   out.aircraft_mu = mu_a * (im.speed / im.st.beta);
-  im.storeSurface(store, mu_s, &mu_a, T, out);
+  if (cluster && std::any_of(im.store_thin.begin(), im.store_thin.end(), [](bool t) { return t; })) {
+    // The thin sheets' ring-segment velocities by the treecode too (a thick-only store needs
+    // no field: its loads come from the surface gradient of mu).
+    const ClusterField aircraft_field(*im.aircraft_tree, mu_a), store_field(*store_tree, mu_s);
+    im.storeSurface(store, mu_s, &mu_a, T, out, {&aircraft_field, &store_field});
+  } else {
+    im.storeSurface(store, mu_s, &mu_a, T, out);
+  }
   return out;
 }
 
@@ -892,6 +986,12 @@ double CoupledSystem::aircraftAssembly_s() const { return impl_->assembly_a_s; }
 const std::vector<std::string>& CoupledSystem::warnings() const { return impl_->warnings; }
 const CoupledOptions& CoupledSystem::options() const { return impl_->options; }
 void CoupledSystem::setMethod(CoupledMethod method) { impl_->options.method = method; }
+void CoupledSystem::setClusterTheta(double theta) {
+  if (!(theta >= 0.0 && theta < 1.0))
+    throw core::InputError(core::SourceLoc{}, "mutual",
+                           fmt::format("cluster_theta must be in [0, 1) (0: assembled blocks; got {})", theta));
+  impl_->options.cluster_theta = theta;
+}
 void CoupledSystem::resetWarmStart() { impl_->warm.setZero(); }
 
 }  // namespace storesep::panel

@@ -53,6 +53,15 @@ namespace storesep::panel {
 
 enum class CoupledMethod { Gmres, Schur };
 
+// The opening criterion the mutual step should run with (CoupledOptions::cluster_theta), from
+// tests/mutual/cluster_step_test.cpp: at 0.15 the store's interference loads (force and moment
+// increments) agree with the assembled step's to 2.5e-4 .. 1.0e-3 of the increments, within the
+// blocks' own far-field expansion error (1-2e-3, docs/mutual-interference.md "Far field"); at
+// 0.25 up to 3.5e-3, at 0.5 1.6e-2; 0.1 gains a factor ~2 for ~20 % more step time.
+// CoupledOptions keeps 0 (the assembled blocks) so that a CoupledSystem is by default the
+// assembled system to round-off (tests/mutual); the mutual mode should set this.
+inline constexpr double kDefaultClusterTheta = 0.15;
+
 struct CoupledOptions {
   CoupledMethod method = CoupledMethod::Gmres;
   // Far-field switch of the store's blocks (B, C, D, E), in panel diameters; the aircraft
@@ -64,6 +73,13 @@ struct CoupledOptions {
   // Length of the store's wakes (shed along the stream from the store's trailing edges, if
   // its mesh has any); 0 = the aircraft's wake length.
   double store_wake_length_m = 0.0;
+  // The GMRES step by the cluster (treecode) far field (panel/cluster_field.h): products with
+  // B and C, the right-hand sides' source terms and the thin sheets' ring-segment velocities
+  // summed by a Barnes-Hut walk with this opening criterion (cluster radius / distance),
+  // exact panel kernels in the near field as the assembled blocks; 0 = the assembled blocks.
+  // The explicit Schur path always assembles. cluster_order: the moments' order (0..2).
+  double cluster_theta = 0.0;
+  int cluster_order = 2;
 };
 
 // The store's loads in store axes about the CG (the store frame's origin), divided by the
@@ -136,6 +152,8 @@ class CoupledSystem {
   const std::vector<std::string>& warnings() const;
   const CoupledOptions& options() const;
   void setMethod(CoupledMethod method);
+  // CoupledOptions::cluster_theta for the following solves (0: the assembled blocks).
+  void setClusterTheta(double theta);
   void resetWarmStart();
 
  private:

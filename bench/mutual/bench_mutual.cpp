@@ -7,6 +7,7 @@
 #include <memory>
 #include <numbers>
 
+#include <Eigen/LU>
 #include <benchmark/benchmark.h>
 
 #include "core/toml_reader.h"
@@ -79,9 +80,11 @@ std::unique_ptr<panel::CoupledSystem>& system5000(bool finned = false) {
   return s;
 }
 
-void BM_CoupledStep(benchmark::State& state, panel::CoupledMethod method, bool finned) {
+void BM_CoupledStep(benchmark::State& state, panel::CoupledMethod method, bool finned,
+                    double cluster_theta = 0.0) {
   auto& sys = *system5000(finned);
   sys.setMethod(method);
+  sys.setClusterTheta(cluster_theta);  // 0: the assembled coupling blocks
   sys.resetWarmStart();
   (void)sys.solve(poseAt(0));  // the warm start a trajectory has
   int k = 1;
@@ -100,6 +103,8 @@ void BM_CoupledStep(benchmark::State& state, panel::CoupledMethod method, bool f
   state.counters["coupling_assembly_s"] = assembly / n;
   state.counters["store_block_s"] = store_block / n;
   state.counters["aircraft_assembly_lu_once_s"] = sys.aircraftFactor_s();
+  state.counters["cluster_theta"] = cluster_theta;
+  sys.setClusterTheta(0.0);
 }
 BENCHMARK_CAPTURE(BM_CoupledStep, gmres, panel::CoupledMethod::Gmres, false)
     ->Unit(benchmark::kMillisecond)->Iterations(5)->UseRealTime();
@@ -108,6 +113,16 @@ BENCHMARK_CAPTURE(BM_CoupledStep, schur, panel::CoupledMethod::Schur, false)
 // The finned store with its fins as thin sheets: the step adds their Kutta-Joukowski loads
 // (each ring segment's velocity from all N + M panels and the wakes, images included).
 BENCHMARK_CAPTURE(BM_CoupledStep, gmres_finned_sheets, panel::CoupledMethod::Gmres, true)
+    ->Unit(benchmark::kMillisecond)->Iterations(5)->UseRealTime();
+// The same GMRES step with the cluster (treecode) far field (panel/cluster_field.h) for the
+// products with B and C, the right-hand sides' source terms and the sheets' velocities, at
+// the mutual mode's theta (panel::kDefaultClusterTheta) and at a finer one.
+BENCHMARK_CAPTURE(BM_CoupledStep, gmres_cluster, panel::CoupledMethod::Gmres, false, panel::kDefaultClusterTheta)
+    ->Unit(benchmark::kMillisecond)->Iterations(5)->UseRealTime();
+BENCHMARK_CAPTURE(BM_CoupledStep, gmres_cluster_finned_sheets, panel::CoupledMethod::Gmres, true,
+                  panel::kDefaultClusterTheta)
+    ->Unit(benchmark::kMillisecond)->Iterations(5)->UseRealTime();
+BENCHMARK_CAPTURE(BM_CoupledStep, gmres_cluster_theta010_finned_sheets, panel::CoupledMethod::Gmres, true, 0.10)
     ->Unit(benchmark::kMillisecond)->Iterations(5)->UseRealTime();
 
 // The same system assembled and factored from scratch (what a solver without the kept LU
@@ -134,6 +149,23 @@ void BM_FreshFullSolve(benchmark::State& state, bool finned) {
 }
 BENCHMARK_CAPTURE(BM_FreshFullSolve, spheroid, false)->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
 BENCHMARK_CAPTURE(BM_FreshFullSolve, finned_sheets, true)->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
+
+// The floor of any fresh solve: a dense LU (Eigen PartialPivLU, the panel solver's) of 6,000
+// unknowns, on a random diagonally dominant (well-conditioned) matrix, with the same threads.
+void BM_DenseLU6000(benchmark::State& state) {
+  const int n = 6000;
+  Eigen::MatrixXd a = Eigen::MatrixXd::Random(n, n);
+  a.diagonal().array() += 2.0 * n;
+  const Eigen::VectorXd b = Eigen::VectorXd::Random(n);
+  Eigen::setNbThreads(0);  // all OpenMP threads, as the panel solver's LU at this size
+  for (auto _ : state) {
+    Eigen::PartialPivLU<Eigen::MatrixXd> lu(a);
+    benchmark::DoNotOptimize(lu.solve(b)[0]);
+  }
+  state.counters["unknowns"] = n;
+  state.counters["eigen_threads"] = Eigen::nbThreads();
+}
+BENCHMARK(BM_DenseLU6000)->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
 
 // A whole 0.5 s Eglin trajectory (6-DOF, M 0.95, alpha 0) with the strip interference over the
 // direct aircraft-alone field, and with the mutual interference (handing over to that strip

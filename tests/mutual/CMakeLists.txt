@@ -49,3 +49,11 @@ target_link_libraries(mutual_thin_tests PRIVATE storesep::panel GTest::gtest_mai
 target_compile_options(mutual_thin_tests PRIVATE -Wno-maybe-uninitialized)
 gtest_discover_tests(mutual_thin_tests TEST_PREFIX "mutual." DISCOVERY_MODE PRE_TEST
   DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
+# mutual_cluster_tests: the mutual step by the cluster (treecode) far field against the
+# assembled coupling blocks (panel/cluster_field.h, issue 6 item 6): ~20 s.
+add_executable(mutual_cluster_tests cluster_step_test.cpp)
+target_link_libraries(mutual_cluster_tests PRIVATE storesep::panel GTest::gtest_main storesep_warnings)
+target_compile_options(mutual_cluster_tests PRIVATE -Wno-maybe-uninitialized)
+gtest_discover_tests(mutual_cluster_tests TEST_PREFIX "mutual." DISCOVERY_MODE PRE_TEST
+  DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
