@@ -162,8 +162,12 @@ bool ClusterTree::accepts(const Node& node, double distance, const KernelOptions
 std::vector<ClusterMoments> ClusterTree::doubletMoments(const Eigen::VectorXd& mu) const {
   std::vector<ClusterMoments> out(nodes_.size());
   const int order = options_.order;
+  // ~50 flops per panel and level: milliseconds at 5,000 panels. Threads only for big trees:
+  // on a shared machine a parallel region costs more in waiting for a descheduled thread
+  // than this loop does (measured, bench/mutual: see apply()).
+  const bool parallel = panelCount() > 20000;
   // Every node straight from its panels (O(panels x depth), no moment shifts to round off).
-#pragma omp parallel for num_threads(threads_) schedule(dynamic, 4)
+#pragma omp parallel for num_threads(threads_) schedule(dynamic, 4) if (parallel)
   for (int k = 0; k < static_cast<int>(nodes_.size()); ++k) {
     const Node& node = nodes_[k];
     ClusterMoments& m = out[k];
@@ -301,7 +305,12 @@ Eigen::VectorXd ClusterBlock::apply(const Eigen::VectorXd& mu) const {
   const auto& nodes = tree_->nodes();
   const int expansion_order = tree_->options().order;
   Eigen::VectorXd y = Eigen::VectorXd::Zero(rows_);
-#pragma omp parallel for num_threads(threads_) schedule(dynamic, 32)
+  // One product is ~10 flops per near entry and ~100 per far one: a few milliseconds at
+  // 5,000 + 1,000 panels. Run in parallel only above ~1e8 flops of it: with OpenMP threads
+  // on the loaded 2-core machine the bench's step spent more in the regions' barriers
+  // (libgomp spinning while a thread waited for a core) than in the sums.
+  const double work = 10.0 * static_cast<double>(near_col_.size()) + 100.0 * static_cast<double>(far_node_.size());
+#pragma omp parallel for num_threads(threads_) schedule(dynamic, 32) if (work > 1e8)
   for (int i = 0; i < rows_; ++i) {
     double sum = 0.0;
     for (int t = row_begin_[i]; t < row_begin_[i + 1]; ++t) {

@@ -895,18 +895,42 @@ CoupledSolution CoupledSystem::solve(const Eigen::Isometry3d& T) {
 
   const auto ts = Clock::now();
   Eigen::setNbThreads(n < 1500 ? 1 : im.threads);
-  const Eigen::VectorXd ainv_ra = im.lu_a.solve(r_a);
+  // A^-1 (B x) for the last x the GMRES operator saw. A solve with the kept LU reads all of its
+  // N^2 factors (at N = 5,000 a memory-bound pass, the step's floor once the blocks are cheap),
+  // so: the first operator product (the warm start's residual) shares one pass with A^-1 r_a,
+  // and GMRES's final true-residual check applies the solution itself, whose A^-1 B mu_s the
+  // aircraft's mu then reuses (two passes of seven saved; the values are the same products).
+  const bool iterate = im.options.method == CoupledMethod::Gmres;
+  Eigen::VectorXd last_x, last_ainv_bx;
+  auto ainvB = [&](const Eigen::VectorXd& x) -> Eigen::VectorXd {
+    if (last_x.size() != x.size() || last_x != x) {
+      last_ainv_bx = im.lu_a.solve(timesB(x));
+      last_x = x;
+    }
+    return last_ainv_bx;
+  };
+  Eigen::VectorXd mu_s = iterate && im.warm.size() == m ? im.warm : Eigen::VectorXd::Zero(m);
+  Eigen::VectorXd ainv_ra;
+  if (iterate && mu_s.squaredNorm() > 0.0) {
+    Eigen::MatrixXd rhs2(n, 2);
+    rhs2.col(0) = r_a;
+    rhs2.col(1) = timesB(mu_s);
+    const Eigen::MatrixXd sol2 = im.lu_a.solve(rhs2);
+    ainv_ra = sol2.col(0);
+    last_x = mu_s;
+    last_ainv_bx = sol2.col(1);
+  } else {
+    ainv_ra = im.lu_a.solve(r_a);
+  }
   // Reduced store equations: (D+W+E) x_s - C A^-1 B x_s = r_s - C A^-1 r_a.
   const Eigen::VectorXd g = r_s - timesC(ainv_ra);
-  Eigen::VectorXd mu_s;
-  if (im.options.method == CoupledMethod::Gmres) {
+  if (iterate) {
     auto apply = [&](const Eigen::VectorXd& x) -> Eigen::VectorXd {
-      Eigen::VectorXd y = im.att.DW * x - timesC(im.lu_a.solve(timesB(x)));
+      Eigen::VectorXd y = im.att.DW * x - timesC(ainvB(x));
       if (has_e) y.noalias() += E * x;
       return y;
     };
     auto precond = [&](const Eigen::VectorXd& x) -> Eigen::VectorXd { return im.att.lu.solve(x); };
-    mu_s = im.warm.size() == m ? im.warm : Eigen::VectorXd::Zero(m);
     double res = 0.0;
     out.iterations = gmres(apply, precond, g, mu_s, im.options.tolerance, im.options.max_iterations,
                            im.options.restart, res);
@@ -923,7 +947,7 @@ CoupledSolution CoupledSystem::solve(const Eigen::Isometry3d& T) {
     Eigen::PartialPivLU<Eigen::MatrixXd> lu_s(S);
     mu_s = lu_s.solve(g);
   }
-  const Eigen::VectorXd mu_a = ainv_ra - im.lu_a.solve(timesB(mu_s));
+  const Eigen::VectorXd mu_a = ainv_ra - (iterate ? ainvB(mu_s) : Eigen::VectorXd(im.lu_a.solve(timesB(mu_s))));
   if (!mu_a.allFinite() || !mu_s.allFinite())
     throw core::ComputeError("the coupled store/aircraft solution contains NaN: the system is singular");
   im.warm = mu_s;

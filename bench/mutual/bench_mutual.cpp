@@ -1,8 +1,10 @@
 // Per-step cost of the mutual mode (panel/coupled_solver.h) against a fresh full solve of the
 // same assembled (N + M) system (PanelSystem over the union mesh: assembly + LU + solve),
 // measured in the same run, at 5,000 aircraft + 1,000 store panels (issue 6 item 6: aim for
-// >= 10x cheaper); GMRES against the explicit Schur complement; and a whole 0.5 s Eglin
-// trajectory (6-DOF) with the strip and with the mutual interference.
+// >= 10x cheaper); GMRES against the explicit Schur complement; the GMRES step with the
+// cluster (treecode) far field for the coupling blocks (panel/cluster_field.h); a dense LU of
+// the same 6,000 unknowns (the floor of any fresh solve); and a whole 0.5 s Eglin trajectory
+// (6-DOF) with the strip and with the mutual interference, assembled and by the treecode.
 #include <cmath>
 #include <memory>
 #include <numbers>
@@ -88,12 +90,13 @@ void BM_CoupledStep(benchmark::State& state, panel::CoupledMethod method, bool f
   sys.resetWarmStart();
   (void)sys.solve(poseAt(0));  // the warm start a trajectory has
   int k = 1;
-  double iters = 0, assembly = 0, store_block = 0;
+  double iters = 0, assembly = 0, store_block = 0, solve = 0;
   for (auto _ : state) {
     const panel::CoupledSolution s = sys.solve(poseAt(k++));
     iters += s.iterations;
     assembly += s.assembly_s;
     store_block += s.store_block_s;
+    solve += s.solve_s;
     benchmark::DoNotOptimize(s.forces.force_per_q_m2.z());
   }
   const double n = static_cast<double>(state.iterations());
@@ -102,6 +105,9 @@ void BM_CoupledStep(benchmark::State& state, panel::CoupledMethod method, bool f
   state.counters["gmres_iterations"] = iters / n;
   state.counters["coupling_assembly_s"] = assembly / n;
   state.counters["store_block_s"] = store_block / n;
+  // GMRES with its LU solves with A, and the aircraft's mu (the rest of the step: the store's
+  // surface loads, and the thin sheets' velocities).
+  state.counters["solve_s"] = solve / n;
   state.counters["aircraft_assembly_lu_once_s"] = sys.aircraftFactor_s();
   state.counters["cluster_theta"] = cluster_theta;
   sys.setClusterTheta(0.0);
@@ -196,8 +202,9 @@ EglinSetup& eglin() {
   return *s;
 }
 
-void BM_EglinTrajectory(benchmark::State& state, bool mutual) {
+void BM_EglinTrajectory(benchmark::State& state, bool mutual, double cluster_theta = 0.0) {
   EglinSetup& e = eglin();
+  e.coupled->setClusterTheta(cluster_theta);
   const sim::FlightCondition& f = e.six.base.conditions.at(0);
   sim::MutualOptions mo;
   mo.mode = sim::InterferenceMode::Mutual;
@@ -218,9 +225,14 @@ void BM_EglinTrajectory(benchmark::State& state, bool mutual) {
   state.counters["z_end_m"] = z_end;
   state.counters["psi_end_deg"] = psi_end;
   state.counters["panels"] = e.coupled->aircraftUnknowns() + e.coupled->storeUnknowns();
+  state.counters["cluster_theta"] = cluster_theta;
+  e.coupled->setClusterTheta(0.0);
 }
 BENCHMARK_CAPTURE(BM_EglinTrajectory, strip, false)->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
 BENCHMARK_CAPTURE(BM_EglinTrajectory, mutual, true)->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
+// The same mutual trajectory with the cluster far field (panel::kDefaultClusterTheta).
+BENCHMARK_CAPTURE(BM_EglinTrajectory, mutual_cluster, true, panel::kDefaultClusterTheta)
+    ->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
 
 }  // namespace
 
