@@ -108,7 +108,8 @@ void clusterExpansion(const ClusterMoments& m, const Eigen::Vector3d& R, int ord
 // row i of the result is the potential (Dirichlet rows) or the normal velocity (Neumann rows)
 // at its target point(s), summed over the points of that row (a direct and a mirrored one).
 // The near-field kernels are evaluated once here (a sparse matrix), the far clusters listed;
-// apply() then costs the moments (O(panels)) and the listed cluster expansions.
+// apply() then costs the moments (O(panels)) and the listed cluster expansions. It keeps a
+// pointer to the tree: the tree must outlive it (as it must a ClusterField).
 class ClusterBlock {
  public:
   struct Target {
