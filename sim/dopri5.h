@@ -137,6 +137,19 @@ SegmentEnd<N> dopri5Segment(const OdeSegment<N>& seg, double t, OdeState<N> y,
       clock.advance();
     }
   };
+  // Move to the accepted step's end (t_to, y_new, dydt_new), giving the segment its major
+  // step (KSTABLE = 1 refreshes its held interference loads there) and refreshing the FSAL
+  // derivative.
+  auto acceptStep = [&](double t_to) {
+    t = t_to;
+    y = y_new;
+    dydt = dydt_new;
+    if (seg.on_major_step) {
+      seg.on_major_step(t, y);
+      sys(y, dydt, t);  // the held loads changed: the FSAL derivative is stale
+    }
+    requireFinite<N>(dydt, t, opt, "derivative of");
+  };
   StepController ctl(opt.step_control);
   while (t < seg.t_end) {
     if (stats.steps >= opt.max_steps)
@@ -226,14 +239,7 @@ SegmentEnd<N> dopri5Segment(const OdeSegment<N>& seg, double t, OdeState<N> y,
       ++stats.table_nodes;
       cells.crossed();
       (void)ctl.accepted(en);  // the controller's record: this trial passed
-      t = *t_stop;
-      y = y_new;
-      dydt = dydt_new;
-      if (seg.on_major_step) {
-        seg.on_major_step(t, y);
-        sys(y, dydt, t);  // the held loads changed: the FSAL derivative is stale
-      }
-      requireFinite<N>(dydt, t, opt, "derivative of");
+      acceptStep(*t_stop);
       if (seg.event) g_old = seg.event(t, y);
       // The next step keeps the accepted trial's size h: its error norm measured the node,
       // not the smooth piece that follows (h * fac(en) was measured too: the same accuracy
@@ -244,14 +250,7 @@ SegmentEnd<N> dopri5Segment(const OdeSegment<N>& seg, double t, OdeState<N> y,
     emit(t, y, dydt, t_new, y_new, dydt_new, false);
     stats.noteStep(h);
     const double h_used = h;
-    t = t_new;
-    y = y_new;
-    dydt = dydt_new;
-    if (seg.on_major_step) {
-      seg.on_major_step(t, y);
-      sys(y, dydt, t);  // the held loads changed: the FSAL derivative is stale
-    }
-    requireFinite<N>(dydt, t, opt, "derivative of");
+    acceptStep(t_new);
     const double fac = ctl.accepted(en);
     h = last ? h_used : h_used * fac;
   }
