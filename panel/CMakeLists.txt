@@ -4,10 +4,11 @@
 # solver.cmake (the panel method); each appends to storesep_panel with target_sources.
 storesep_library(panel STATIC
   panel_mesh.cpp
-  mid_surface.cpp)  # a thin fin's mid-surface sheet (plain Eigen; the mutual mode's fins)
+  mid_surface.cpp   # a thin fin's mid-surface sheet (plain Eigen; the mutual mode's fins)
+  store_body.cpp)   # a store body's structured panelling conforming to its fin sheets (plain Eigen)
 # GCC 12's avx512 -Wmaybe-uninitialized false positive in Eigen's inlined eigen-solver (as
 # solver.cmake says for the LU).
-set_source_files_properties(mid_surface.cpp PROPERTIES COMPILE_OPTIONS "-Wno-maybe-uninitialized")
+set_source_files_properties(mid_surface.cpp store_body.cpp PROPERTIES COMPILE_OPTIONS "-Wno-maybe-uninitialized")
 target_link_libraries(storesep_panel PUBLIC storesep::geometry storesep::core Eigen3::Eigen)
 foreach(part meshing solver)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}.cmake)

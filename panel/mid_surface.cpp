@@ -328,8 +328,10 @@ FinSheet finMidSurface(const geometry::TriMesh& fin, const geometry::TriMesh& bo
   if (!(pl.root_chord_m > 0.0) || !(eta_root_le < pl.eta_tip_m) || !(eta_root_te < pl.eta_tip_m))
     refuse("the body covers the whole fin (no exposed root chord)");
   const double span = pl.eta_tip_m - 0.5 * (eta_root_le + eta_root_te);
-  const int nc = std::max(opt.min_chord_panels,
-                          static_cast<int>(std::ceil(0.5 * (pl.root_chord_m + pl.tip_chord_m) / opt.panel_size_m - 1e-9)));
+  const int nc = opt.n_chord > 0
+                     ? opt.n_chord
+                     : std::max(opt.min_chord_panels,
+                                static_cast<int>(std::ceil(0.5 * (pl.root_chord_m + pl.tip_chord_m) / opt.panel_size_m - 1e-9)));
   const int ns = std::max(opt.min_span_panels, static_cast<int>(std::ceil(span / opt.panel_size_m - 1e-9)));
   out.n_chord = nc;
   out.n_span = ns;
@@ -363,6 +365,8 @@ FinSheet finMidSurface(const geometry::TriMesh& fin, const geometry::TriMesh& bo
       if (k == ns && pointed) tip_node = idx[j][k];
     }
   }
+
+  for (int j = 0; j <= nc; ++j) out.root_nodes.push_back(idx[j][0]);
 
   // ---- Panels (normals along +n) and the trailing edge.
   PanelMesh& m = out.mesh;

@@ -46,6 +46,10 @@ namespace storesep::panel {
 
 struct MidSurfaceOptions {
   double panel_size_m = 0.1;          // target panel edge: n_chord = ceil(mean chord / size), n_span = ceil(span / size)
+  // Chordwise panels imposed (0: from panel_size_m): the conforming store body
+  // (panel/store_body.h) gives every fin of a set the same count, so that their root nodes
+  // share the body's station rings.
+  int n_chord = 0;
   int min_chord_panels = 4;           // at least this many chordwise (a cosine spacing needs a few)
   int min_span_panels = 2;
   double max_thickness_ratio = 0.15;  // above it the piece is no thin fin (a 20 % box is refused)
@@ -83,6 +87,9 @@ struct FinSheet {
   // Largest distance of a root node from the body mesh (0 up to round-off when the root is
   // found by the ray cast; the mesh's own inner station when the fin does not reach the body).
   double max_root_offset_m = 0.0;
+  // The root row's node indices in mesh.nodes, leading edge to trailing edge (n_chord + 1):
+  // where a conforming body (panel/store_body.h) puts its own nodes.
+  std::vector<int> root_nodes;
 };
 
 // Planform outline of a triangle set in the plane: at station eta, the largest and smallest
