@@ -265,16 +265,23 @@ std::optional<StoreBodyPanelling> conformingStoreBody(const geometry::TriMesh& b
   std::vector<double> phi;
   std::vector<int> line_of_fin_phi;
   if (fin_phis.empty()) {
+    // A multiple of 4: node lines in the vertical and the horizontal plane, so that the
+    // panelling is mirror-symmetric in the store's pitch and yaw planes.
     int n = std::max(opt.min_around, static_cast<int>(std::ceil(2.0 * kPi * R / h - 1e-9)));
-    n += n % 2;
+    n += (4 - n % 4) % 4;
     for (int j = 0; j < n; ++j) phi.push_back(2.0 * kPi * j / n);
   } else {
     for (std::size_t k = 0; k < fin_phis.size(); ++k) {
       const double a = fin_phis[k];
       const double b = k + 1 < fin_phis.size() ? fin_phis[k + 1] : fin_phis.front() + 2.0 * kPi;
       const double gap = b - a;
-      const int n = std::max({1, static_cast<int>(std::ceil(gap * R / h - 1e-9)),
-                              static_cast<int>(std::ceil(gap / (2.0 * kPi) * opt.min_around - 1e-9))});
+      // An even count: a node line midway between neighbouring fins, so that the panelling
+      // is mirror-symmetric about each gap's bisector as equal fins are (for an X cruciform
+      // those are the store's pitch and yaw planes, and the line on the top faces the pylon
+      // at every size, as the finless body's does).
+      int n = std::max({1, static_cast<int>(std::ceil(gap * R / h - 1e-9)),
+                        static_cast<int>(std::ceil(gap / (2.0 * kPi) * opt.min_around - 1e-9))});
+      n += n % 2;
       line_of_fin_phi.push_back(static_cast<int>(phi.size()));
       for (int i = 0; i < n; ++i) phi.push_back(a + gap * i / n);
     }

@@ -16,6 +16,7 @@
 #include "geometry/closest_point.h"
 #include "panel/mid_surface.h"
 #include "panel/panelling.h"
+#include "panel/store_body.h"
 
 namespace storesep::sim {
 
@@ -292,9 +293,35 @@ int sheetCrossings(const panel::PanelMesh& m, double tol, std::string* first) {
   return count;
 }
 
+namespace {
+
+// The sheets' crossings refused (the last step of both sheet-mode paths).
+void refuseCrossingSheets(const panel::PanelMesh& out, double smallest_size, const core::SourceLoc& size_loc) {
+  // Sheets through the body or each other put collocation points inside the store (or a
+  // sheet's Neumann points inside a body's Dirichlet interior): refused, except at a sheet's
+  // root, which lies on the body's panels by construction. The straight root edge between
+  // two root nodes departs from the faceted body by the panels' chord height, up to
+  // h^2 / (8 R) = 1.1 cm for 0.15-m panels on the Eglin body's 0.2535-m radius: intersections
+  // within a quarter of the smallest store panel size of the root curve are the junction.
+  std::string first;
+  const int crossings = sheetCrossings(out, 0.25 * smallest_size, &first);
+  if (crossings > 0)
+    throw core::InputError(
+        size_loc, "interference.store_panel_size_m",
+        fmt::format("the store's fin sheets cross its panels away from their roots: {} crossing panel pairs "
+                    "(first: {}); lower store_panel_size_m, or use store_fins = \"thick\"",
+                    crossings, first));
+}
+
+}  // namespace
+
 panel::PanelMesh panelStoreForMutual(const std::vector<geometry::Component>& components,
                                      const StorePose& carriage, const MutualOptions& mo,
-                                     const std::vector<panel::ComponentPanelling>& case_sizes) {
+                                     const std::vector<panel::ComponentPanelling>& case_sizes,
+                                     StorePanellingInfo* info) {
+  StorePanellingInfo local_info;
+  StorePanellingInfo& inf = info ? *info : local_info;
+  inf = StorePanellingInfo{};
   const double size_m = mo.store_panel_size_m;
   const core::SourceLoc& mode_loc = mo.mode_loc;
   const core::SourceLoc& size_loc = mo.store_panel_size_loc;
@@ -365,6 +392,107 @@ panel::PanelMesh panelStoreForMutual(const std::vector<geometry::Component>& com
     }
     return by_role;
   };
+  // ---- Sheet mode with one body piece of revolution: the conforming body
+  // (panel::conformingStoreBody), else the general remesher below with a warning.
+  if (mo.store_fins == StoreFins::Sheet && mo.conforming_store_body) {
+    std::string why;
+    if (body_parts.size() != 1) {
+      why = fmt::format("the store's body is {} pieces around the CG ('{}' ...), not one", body_parts.size(),
+                        body_parts.front().name);
+    } else {
+      const geometry::Component& bc = body_parts.front();
+      // The sheets, roots ray-cast onto the IMPORTED body (the body's nodes on a fin's line
+      // are cast along the same rays).
+      std::vector<panel::FinSheet> sheets;
+      std::vector<panel::MidSurfaceOptions> sheet_opts;
+      std::vector<std::string> names;
+      double smallest_size = size_m;
+      for (const FinPiece& fp : fins) {
+        panel::MidSurfaceOptions so;
+        so.panel_size_m = caseSize(*fp.from).value_or(size_m);
+        smallest_size = std::min(smallest_size, so.panel_size_m);
+        names.push_back(fmt::format("{}_{}", fp.from->name, fp.index));
+        sheets.push_back(panel::finMidSurface(fp.mesh, bc.mesh, names.back(), so, "interference.store_fins",
+                                              mo.store_fins_loc));
+        sheet_opts.push_back(so);
+      }
+      // Fins whose roots overlap along the axis share the body's rings: one chordwise count
+      // for the set, the largest of theirs.
+      const std::size_t nf = sheets.size();
+      auto rootSpan = [&](std::size_t f) {
+        const auto& sh = sheets[f];
+        return std::pair{sh.mesh.nodes(sh.root_nodes.back(), 0), sh.mesh.nodes(sh.root_nodes.front(), 0)};
+      };
+      std::vector<std::size_t> set_of(nf);
+      for (std::size_t f = 0; f < nf; ++f) set_of[f] = f;
+      for (std::size_t a = 0; a < nf; ++a)
+        for (std::size_t b = a + 1; b < nf; ++b) {
+          const auto [ta, la] = rootSpan(a);
+          const auto [tb, lb] = rootSpan(b);
+          if (ta < lb && tb < la) {
+            const std::size_t from = set_of[b], to = set_of[a];
+            for (std::size_t& s : set_of)
+              if (s == from) s = to;
+          }
+        }
+      for (std::size_t f = 0; f < nf; ++f) {
+        int n_max = 0;
+        for (std::size_t g = 0; g < nf; ++g)
+          if (set_of[g] == set_of[f]) n_max = std::max(n_max, sheets[g].n_chord);
+        if (sheets[f].n_chord != n_max) {
+          sheet_opts[f].n_chord = n_max;
+          sheets[f] = panel::finMidSurface(fins[f].mesh, bc.mesh, names[f], sheet_opts[f], "interference.store_fins",
+                                           mo.store_fins_loc);
+        }
+      }
+      std::vector<panel::StoreBodyFin> body_fins;
+      for (std::size_t f = 0; f < nf; ++f) {
+        panel::StoreBodyFin bf;
+        bf.name = names[f];
+        bf.plane_normal = sheets[f].planform.normal;
+        bf.plane_point = sheets[f].planform.origin;
+        for (int id : sheets[f].root_nodes) bf.root.push_back(sheets[f].mesh.nodes.row(id).transpose());
+        body_fins.push_back(std::move(bf));
+      }
+      panel::StoreBodyOptions bo;
+      bo.panel_size_m = caseSize(bc).value_or(size_m);
+      const auto body = panel::conformingStoreBody(bc.mesh, bc.name, body_fins, bo, &why);
+      // A root that does not reach the body (finMidSurface keeps the fin's own inner station)
+      // is not on the body's node: a gap, not a junction to conform to.
+      const geometry::Box bb = geometry::boundingBox(bc.mesh.V);
+      const double root_tol = 1e-6 * (bb.hi - bb.lo).norm();
+      if (body && body->max_root_mismatch_m > root_tol)
+        why = fmt::format("store body '{}': a fin's root node is {:.2e} m from the body's node on its line (above "
+                          "{:.1e} m): a fin that does not reach the body",
+                          bc.name, body->max_root_mismatch_m, root_tol);
+      if (body && body->max_root_mismatch_m <= root_tol) {
+        panel::PanelMesh out = body->mesh;
+        for (std::size_t f = 0; f < nf; ++f) {
+          panel::FinSheet& sh = sheets[f];
+          // The sheet's root takes the body's nodes (apart by round-off, measured above).
+          for (std::size_t k = 0; k < sh.root_nodes.size(); ++k)
+            sh.mesh.nodes.row(sh.root_nodes[k]) = body->mesh.nodes.row(body->fin_root_nodes[f][k]);
+          out = panel::combineMeshes(out, sh.mesh);
+        }
+        out.symmetric_y0 = false;
+        refuseCrossingSheets(out, std::min(smallest_size, bo.panel_size_m), size_loc);
+        inf.conforming_body = true;
+        inf.fin_sheets = static_cast<int>(nf);
+        inf.max_root_mismatch_m = body->max_root_mismatch_m;
+        inf.max_node_distance_m = body->max_node_distance_m;
+        inf.carry_through_segments = body->carry_through_segments;
+        return out;
+      }
+    }
+    inf.fallback_reason = why;
+    const std::string w = fmt::format(
+        "{}; the mutual mode panels it with the general remesher instead, whose panel edges do not follow the "
+        "fins' roots (a non-conforming fin-body junction: docs/mutual-interference.md)",
+        why);
+    fmt::print(stderr, "storesep: warning: {}\n", w);
+    inf.warnings.push_back(w);
+  }
+
   panel::PanellingOptions o;
   o.size_m = size_m;
   o.trailing_edge_roles = {"store"};
@@ -433,20 +561,8 @@ panel::PanelMesh panelStoreForMutual(const std::vector<geometry::Component>& com
     out = panel::combineMeshes(out, sheet.mesh);
   }
   out.symmetric_y0 = false;
-  // Sheets through the body or each other put collocation points inside the store (or a
-  // sheet's Neumann points inside a body's Dirichlet interior): refused, except at a sheet's
-  // root, which lies on the body's panels by construction. The straight root edge between
-  // two root nodes departs from the faceted body by the panels' chord height, up to
-  // h^2 / (8 R) = 1.1 cm for 0.15-m panels on the Eglin body's 0.2535-m radius: intersections
-  // within a quarter of the smallest store panel size of the root curve are the junction.
-  std::string first;
-  const int crossings = sheetCrossings(out, 0.25 * smallest_size, &first);
-  if (crossings > 0)
-    throw core::InputError(
-        size_loc, "interference.store_panel_size_m",
-        fmt::format("the store's fin sheets cross its panels away from their roots: {} crossing panel pairs "
-                    "(first: {}); lower store_panel_size_m, or use store_fins = \"thick\"",
-                    crossings, first));
+  refuseCrossingSheets(out, smallest_size, size_loc);
+  inf.fin_sheets = static_cast<int>(fins.size());
   return out;
 }
 

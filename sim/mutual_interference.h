@@ -70,6 +70,21 @@ struct MutualOptions {
   core::SourceLoc store_panel_size_loc;
   StoreFins store_fins = StoreFins::Sheet;
   core::SourceLoc store_fins_loc;
+  // Sheet mode: the store body panelled by panel::conformingStoreBody (its panel edges along
+  // the fins' roots) when it is a body of revolution about the store axis; false: always the
+  // general remesher (panel::panelGeometry), as before (for comparisons; not a case key).
+  bool conforming_store_body = true;
+};
+
+// How panelStoreForMutual panelled the store (for reports and tests).
+struct StorePanellingInfo {
+  bool conforming_body = false;   // the body by panel::conformingStoreBody
+  std::string fallback_reason;    // why not, when sheet mode fell back to the general remesher
+  int fin_sheets = 0;
+  double max_root_mismatch_m = 0.0;   // fin root nodes against the body's nodes (conforming)
+  double max_node_distance_m = 0.0;   // body nodes from the imported triangles (conforming)
+  int carry_through_segments = 0;
+  std::vector<std::string> warnings;  // also printed to stderr
 };
 
 // Reads the keys above from `interference` without finishing it. Throws core::InputError
@@ -133,11 +148,24 @@ class MutualInterference final : public InterferenceModel {
 //
 // Fins as sheets (StoreFins::Sheet, the default of every overload): the store's components
 // are split into connected pieces; a piece whose bounding box holds the CG (the store
-// frame's origin) is the body, every other piece a fin. The body pieces are panelled alone
-// (as in thick mode: the case's sizes for them, capped at size_m); each fin piece becomes a
-// sheet (panel::finMidSurface, its root ray-cast onto the body's PANELS, so that the solver
-// sees no gap at the junction) at its component's case size (by name, else by role) capped
-// at size_m, else size_m. A fin that is no thin planar piece is refused (key
+// frame's origin) is the body, every other piece a fin. Each fin piece becomes a sheet
+// (panel::finMidSurface) at its component's case size (by name, else by role) capped at
+// size_m, else size_m. The body (its case size capped at size_m):
+//  - one body piece of revolution about the store axis with fins whose planes hold the axis
+//    (the Eglin and M-117 stores): panel::conformingStoreBody, the fins' roots ray-cast onto
+//    the IMPORTED body, the body's node lines and rings through the root nodes, the sheets'
+//    root nodes then moved onto the body's (measured apart by round-off): a conforming
+//    junction, every body node on the imported surface, the carry-through wake across the
+//    base where the fins' trailing edges reach it. Fins of a set (overlapping roots) get the
+//    same chordwise count (the largest of theirs).
+//  - otherwise (a lug, a fin fused with the body, fins off the axis, several body pieces:
+//    the reason is printed as a warning naming the component, and kept in info): as before,
+//    the body panelled alone by the general remesher (panel::panelGeometry) and the roots
+//    ray-cast onto its PANELS, so that the solver sees no gap at the junction; its panel
+//    edges do not follow the roots. Falling back rather than refusing keeps such stores
+//    running in the default mode, with the known non-conforming junction
+//    (docs/mutual-interference.md).
+// The fins' sheets as before either way. A fin that is no thin planar piece is refused (key
 // interference.store_fins). Store without a fin piece: the body alone.
 // Sheets crossing the body or each other are refused (key interference.store_panel_size_m),
 // except where a sheet's root meets the body (sheetCrossings).
@@ -147,7 +175,8 @@ panel::PanelMesh panelStoreForMutual(const std::vector<geometry::Component>& sto
 // locations, with the case's [[panelling.component]] sizes.
 panel::PanelMesh panelStoreForMutual(const std::vector<geometry::Component>& store_components_aircraft,
                                      const StorePose& carriage, const MutualOptions& options,
-                                     const std::vector<panel::ComponentPanelling>& case_sizes);
+                                     const std::vector<panel::ComponentPanelling>& case_sizes,
+                                     StorePanellingInfo* info = nullptr);
 
 // Crossings between a store's thin sheets (ThinOpen components) and its other panels
 // (thick bodies and other sheets): each panel edge of one against each panel of the other

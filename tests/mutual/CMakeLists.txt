@@ -8,6 +8,8 @@ target_link_libraries(mutual_tests PRIVATE storesep::sim storesep::panel GTest::
   storesep_warnings)
 # The fins' mid-surface sheets (panel/mid_surface.h) on the Eglin store mesh and synthetic fins.
 target_sources(mutual_tests PRIVATE mid_surface_test.cpp store_fins_test.cpp)
+# The store body panelled to conform to its fin sheets (panel/store_body.h).
+target_sources(mutual_tests PRIVATE store_body_test.cpp)
 target_link_libraries(mutual_tests PRIVATE storesep::geometry storesep::core)
 target_compile_definitions(mutual_tests PRIVATE STORESEP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # GCC 12's avx512 -Wmaybe-uninitialized false positive in Eigen's inlined LU (as

@@ -144,77 +144,98 @@ TEST(MutualVsStrip, FarFieldExpansionErrorAtCarriage) {
   for (double d : {dcn, dcm, dcy, dcn_yaw, dcl, dca}) EXPECT_LT(d, 0.01 * scale);
 }
 
-// The carriage increment as the store's panels are refined, fins as sheets (the default):
-// the body at 0.15, 0.10, 0.065 m, the fins at the case's 0.1 m capped at the store size
-// (0.1, 0.1, 0.065 m), M 0.95, on this (0.6 / 0.2 m, pylon 0.07 m) aircraft; the store alone
-// at zero incidence, whose loads are zero by symmetry (X fins, axis along the stream), as
-// the panelling's own error bar; and the body without its fins at the same sizes.
+// The carriage increment as the store's panels are refined, fins as sheets (the default) on
+// the conforming store body (panel/store_body.h: body panel edges along the fins' roots,
+// every body node on the imported surface): the store at 0.15, 0.10, 0.065, 0.05 m, the fins
+// at the case's 0.1 m capped at the store size, at M 0.95 and (control) M 0.6, on this
+// (0.6 / 0.2 m, pylon 0.07 m) aircraft; the store alone at zero incidence, whose loads are
+// zero by symmetry (X fins, axis along the stream), as the panelling's own error bar; and
+// at M 0.95 the body without its fins at the same sizes.
 // Measured (docs/mutual-interference.md, "Store-panel convergence at carriage"):
-//   size   CN      Cm      CY      Cn      Cl     | alone: largest of CN Cm CY Cn Cl
-//   0.15  +1.043  -1.540  -0.444  -0.284  -0.160  | 0.096 (Cn)
-//   0.10  +1.524  -2.600  -0.558  +0.286  -0.155  | 0.082 (Cm)
-//   0.065 +1.808  -3.031  -0.846  +0.736  -0.174  | 0.0046 (Cn)
-// (thick fins, session 3: the store alone up to |CN| 4, |Cm| 12). CN and Cm converge: their
-// changes fall (CN 0.48 then 0.28, Cm 1.06 then 0.43). CY and Cn do NOT (changes 0.11 then
-// 0.29, 0.57 then 0.45), and are not asserted: the body without fins converges in all five
-// (below), and with the fins held at 0.05 m while only the body is refined the fins' own
-// Kutta-Joukowski loads move (Cn +0.65, +1.14, +0.06): the fin-body junction.
+//   M 0.95  size   CN      Cm      CY      Cn      Cl    | body alone CN    Cn
+//           0.15  +1.158  -1.743  -0.324  -0.375  -0.012 |           +0.493 -0.897
+//           0.10  +1.174  -1.722  -0.339  -0.405  -0.011 |           +0.482 -0.935
+//           0.065 +1.293  -1.614  -0.395  -0.472  -0.012 |           +0.652 -1.045
+//           0.05  +1.286  -1.584  -0.389  -0.498  -0.011 |           +0.677 -1.066
+//   M 0.6   0.15  +0.822  -1.116  -0.203  -0.234  -0.005
+//           0.10  +0.845  -1.107  -0.214  -0.255  -0.005
+//           0.065 +0.915  -1.003  -0.241  -0.297  -0.005
+//           0.05  +0.913  -0.984  -0.239  -0.310  -0.005
+// The store alone: every coefficient but CA below 1e-6 at every size (the panelling is
+// mirror-symmetric; round-off). Before the conforming body (the CGAL body under the same
+// sheets, session 4) CY -0.44, -0.56, -0.85 and Cn -0.28, +0.29, +0.74 at 0.15-0.065 m did
+// not converge. Now the finest change (0.065 -> 0.05 m) is the smallest in all five; it is
+// bounded by the measured (CN 0.007, Cm 0.030, CY 0.006, Cn 0.026, Cl 0.0008) with some
+// room. The 0.10 -> 0.065 m step is the largest, in the finned store at M 0.95 and at M 0.6
+// alike (CN +0.12, +0.07; Cm +0.11, +0.10) and in the body alone (CN +0.17): the 0.03-m gap
+// under the pylon being resolved, not the fins and not the Mach number.
 TEST(MutualAtCarriage, StorePanelRefinementConverges) {
   mutual_test::SampleCase c = mutual_test::eglinCase({});
-  const sim::FlightCondition& f = c.sim.conditions.at(0);
   const sim::MutualOptions mo = mutualMode();
   sim::StorePose p;
   p.cg_aircraft_m = c.carriage_cg_m;
-  const panel::FlightCondition pf = mutual_test::panelCondition(f);
   std::vector<geometry::Component> body_only;
   for (const auto& comp : c.store_components)
     if (comp.name == "store_body") body_only.push_back(comp);
   ASSERT_EQ(body_only.size(), 1u);
-  std::vector<sim::InterferenceCoefficients> inc, body;
-  const std::vector<double> sizes{0.15, 0.10, 0.065};
-  for (double size : sizes) {
-    sim::MutualOptions so = mo;
-    so.store_panel_size_m = size;
-    for (int finned = 1; finned >= 0; --finned) {
-      c.store = sim::panelStoreForMutual(finned ? c.store_components : body_only, sim::StorePose{}, so, c.store_part_sizes);
-      auto system = std::make_shared<panel::CoupledSystem>(c.aircraft, c.store, pf, panel::PanelMethodOptions{}, mo.coupled);
-      sim::MutualInterference m(system, c.reference, nullptr, mo);
-      const sim::InterferenceCoefficients k = m.mutualIncrement(p);
-      for (double v : {k.CN, k.Cm, k.CY, k.Cn, k.Cl, k.CA}) ASSERT_TRUE(std::isfinite(v)) << size;
-      if (!finned) {
-        body.push_back(k);
-        std::printf("store %.3f m, body alone (%d panels): increment CN %+.4f Cm %+.4f CY %+.4f Cn %+.4f Cl %+.4f\n",
-                    size, system->storeUnknowns(), k.CN, k.Cm, k.CY, k.Cn, k.Cl);
-        continue;
-      }
-      const sim::InterferenceCoefficients a = m.storeAloneAtZeroIncidence();
-      inc.push_back(k);
-      std::printf("store %.3f m (%d panels): increment CN %+.4f Cm %+.4f CY %+.4f Cn %+.4f Cl %+.4f CA %+.4f; "
-                  "store alone CN %+.4f Cm %+.4f CY %+.4f Cn %+.4f Cl %+.4f CA %+.4f\n",
-                  size, system->storeUnknowns(), k.CN, k.Cm, k.CY, k.Cn, k.Cl, k.CA, a.CN, a.Cm, a.CY, a.Cn, a.Cl, a.CA);
-      // The store alone at zero incidence: measured largest 0.096 (Cn, 0.15 m), 0.082 (Cm,
-      // 0.10 m), 0.0046 (Cn, 0.065 m); with thick fins up to 4 (CN) and 12 (Cm).
-      for (double v : {a.CN, a.Cm, a.CY, a.Cn, a.Cl}) {
-        EXPECT_LT(std::abs(v), 0.1) << size;
-        if (size < 0.07) {
-          EXPECT_LT(std::abs(v), 0.01) << size;
+  using K = sim::InterferenceCoefficients;
+  const std::vector<double K::*> five{&K::CN, &K::Cm, &K::CY, &K::Cn, &K::Cl};
+  const std::vector<double> sizes{0.15, 0.10, 0.065, 0.05};
+  sim::FlightCondition f06 = c.sim.conditions.at(0);  // M 0.95, alpha 0; the control at M 0.6
+  f06.mach = 0.6;
+  f06.speed_mps = 0.6 * f06.speed_of_sound_mps;
+  for (const sim::FlightCondition& f : {c.sim.conditions.at(0), f06}) {
+    SCOPED_TRACE(f.mach);
+    const bool transonic = f.mach > 0.9;
+    const panel::FlightCondition pf = mutual_test::panelCondition(f);
+    std::vector<K> inc, body;
+    for (double size : sizes) {
+      sim::MutualOptions so = mo;
+      so.store_panel_size_m = size;
+      for (int finned = 1; finned >= (transonic ? 0 : 1); --finned) {
+        sim::StorePanellingInfo info;
+        c.store = sim::panelStoreForMutual(finned ? c.store_components : body_only, sim::StorePose{}, so,
+                                           c.store_part_sizes, &info);
+        ASSERT_TRUE(info.conforming_body) << info.fallback_reason;
+        auto system = std::make_shared<panel::CoupledSystem>(c.aircraft, c.store, pf, panel::PanelMethodOptions{}, mo.coupled);
+        sim::MutualInterference m(system, c.reference, nullptr, mo);
+        const K k = m.mutualIncrement(p);
+        for (double v : {k.CN, k.Cm, k.CY, k.Cn, k.Cl, k.CA}) ASSERT_TRUE(std::isfinite(v)) << size;
+        if (!finned) {
+          body.push_back(k);
+          std::printf("M %.2f store %.3f m, body alone (%d panels): increment CN %+.4f Cm %+.4f CY %+.4f Cn %+.4f Cl %+.4f\n",
+                      f.mach, size, system->storeUnknowns(), k.CN, k.Cm, k.CY, k.Cn, k.Cl);
+          continue;
         }
+        const K a = m.storeAloneAtZeroIncidence();
+        inc.push_back(k);
+        std::printf("M %.2f store %.3f m (%d panels): increment CN %+.4f Cm %+.4f CY %+.4f Cn %+.4f Cl %+.4f CA %+.4f; "
+                    "store alone CN %+.1e Cm %+.1e CY %+.1e Cn %+.1e Cl %+.1e CA %+.4f\n",
+                    f.mach, size, system->storeUnknowns(), k.CN, k.Cm, k.CY, k.Cn, k.Cl, k.CA, a.CN, a.Cm, a.CY,
+                    a.Cn, a.Cl, a.CA);
+        // The store alone at zero incidence: zero by symmetry, and the conforming panelling
+        // is mirror-symmetric in the pitch and yaw planes; measured (printed) at round-off.
+        for (double v : {a.CN, a.Cm, a.CY, a.Cn, a.Cl}) EXPECT_LT(std::abs(v), 1e-6) << size;
       }
     }
+    auto change = [&](std::size_t i, double K::*member) { return std::abs(inc[i].*member - inc[i - 1].*member); };
+    // CN, Cm, CY, Cn: the finest change the smallest of the three and within the measured
+    // (M 0.95: 0.007, 0.030, 0.006, 0.026; M 0.6: 0.002, 0.019, 0.002, 0.013) with room; Cl
+    // is -0.011 (M 0.95) and -0.005 (M 0.6) at every size, its changes 1e-4 to 8e-4
+    // (bounded, not ordered).
+    const std::vector<double> bound{0.015, 0.05, 0.012, 0.04, 0.002};
+    for (std::size_t q = 0; q < five.size(); ++q) {
+      if (q < 4) {
+        EXPECT_LT(change(3, five[q]), change(2, five[q])) << q;
+      }
+      EXPECT_LT(change(3, five[q]), bound[q]) << q;
+    }
+    if (transonic) {
+      // The body without fins: the same gap-resolving step at 0.065 m, then the finest two
+      // within the measured (CN 0.025, Cm 0.006, CY 0.005, Cn 0.021, Cl 1e-5) with room.
+      for (double K::*member : five) EXPECT_LT(std::abs(body[3].*member - body[2].*member), 0.04);
+    }
   }
-  // CN and Cm: the change falls with refinement, and the finest two are within the measured
-  // 0.284 (CN) and 0.430 (Cm) with a few per cent to spare.
-  EXPECT_LT(std::abs(inc[2].CN - inc[1].CN), std::abs(inc[1].CN - inc[0].CN));
-  EXPECT_LT(std::abs(inc[2].Cm - inc[1].Cm), std::abs(inc[1].Cm - inc[0].Cm));
-  EXPECT_LT(std::abs(inc[2].CN - inc[1].CN), 0.3);
-  EXPECT_LT(std::abs(inc[2].Cm - inc[1].Cm), 0.45);
-  // The body without fins: the finest two within 0.065 in all five (measured: CN 0.0596,
-  // Cm 0.050, CY 0.020, Cn 0.056, Cl 0.0007), its CN change falling (0.156 then 0.060).
-  EXPECT_LT(std::abs(body[2].CN - body[1].CN), std::abs(body[1].CN - body[0].CN));
-  for (auto member : {&sim::InterferenceCoefficients::CN, &sim::InterferenceCoefficients::Cm,
-                      &sim::InterferenceCoefficients::CY, &sim::InterferenceCoefficients::Cn,
-                      &sim::InterferenceCoefficients::Cl})
-    EXPECT_LT(std::abs(body[2].*member - body[1].*member), 0.065);
 }
 
 // The hand-over is continuous in the clearance: mutual at or below the switch distance,

@@ -2,6 +2,7 @@
 // the crossing check's junction exclusion against real crossings on synthetic meshes, and
 // the two sample stores (Eglin, M-117) panelled as body + four sheets.
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <numbers>
 #include <string>
@@ -142,16 +143,31 @@ TEST(StoreFins, SampleStoresPanelAsBodyAndSheets) {
   fin_size.size_m = 0.1;
   MutualOptions mo;
   mo.store_panel_size_m = 0.15;
-  const panel::PanelMesh e = panelStoreForMutual(eglin, StorePose{}, mo, {fin_size});
+  StorePanellingInfo info;
+  const panel::PanelMesh e = panelStoreForMutual(eglin, StorePose{}, mo, {fin_size}, &info);
   expectBodyAndFourSheets(e, "eglin");
+  // Both sample stores' bodies are panelled to conform to their fins (panel/store_body.h),
+  // without a warning.
+  EXPECT_TRUE(info.conforming_body) << info.fallback_reason;
+  EXPECT_TRUE(info.warnings.empty());
   // M-117 (inches in the file; CG 2.333 ft behind the nose), no fin size in its case.
   const auto m117 = sampleStore("m117_f4e", "m117.obj", "in", 2.333 * 0.3048, "m117_body", "m117_fin*");
-  const panel::PanelMesh m = panelStoreForMutual(m117, StorePose{}, mo, {});
+  const panel::PanelMesh m = panelStoreForMutual(m117, StorePose{}, mo, {}, &info);
   expectBodyAndFourSheets(m, "m117");
+  EXPECT_TRUE(info.conforming_body) << info.fallback_reason;
+  std::printf("M-117 at 0.15 m: %d panels, body nodes off the imported surface by %.1e m, fin roots off the body's "
+              "nodes by %.1e m, %d carry-through segments\n",
+              m.panelCount(), info.max_node_distance_m, info.max_root_mismatch_m, info.carry_through_segments);
+  // With conforming_store_body off: the general remesher's body under the same sheets.
+  mo.conforming_store_body = false;
+  expectBodyAndFourSheets(panelStoreForMutual(eglin, StorePose{}, mo, {fin_size}, &info), "eglin, remesher");
+  EXPECT_FALSE(info.conforming_body);
+  EXPECT_TRUE(info.warnings.empty());
   // Thick mode keeps today's panelling: one closed body of body and fins (trimmed), no sheet.
   mo.store_fins = StoreFins::Thick;
-  const panel::PanelMesh t = panelStoreForMutual(eglin, StorePose{}, mo, {fin_size});
+  const panel::PanelMesh t = panelStoreForMutual(eglin, StorePose{}, mo, {fin_size}, &info);
   for (const auto& c : t.components) EXPECT_EQ(c.kind, panel::SurfaceKind::ThickClosed);
+  EXPECT_FALSE(info.conforming_body);
 }
 
 }  // namespace
