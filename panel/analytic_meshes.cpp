@@ -300,6 +300,7 @@ void appendMesh(PanelMesh& a, const PanelMesh& b) {
     a.trailing_edges.push_back(te);
   }
   for (int p : b.inlet_face_panels) a.inlet_face_panels.push_back(p + p0);
+  for (int p : b.open_base_panels) a.open_base_panels.push_back(p + p0);
   if (b.wake.panels.rows() > 0) {
     const int w0 = static_cast<int>(a.wake.nodes.rows());
     const int wp0 = static_cast<int>(a.wake.panels.rows());
@@ -488,6 +489,8 @@ PanelMesh finnedBodyMesh(const FinnedBodySpec& s) {
   }
   PanelMesh mesh = bld.finish();
   mesh.components.push_back({"body", geometry::Role::Store, SurfaceKind::ThickClosed, true});
+  if (s.open_base)
+    for (const auto& row : base_panel) mesh.open_base_panels.insert(mesh.open_base_panels.end(), row.begin(), row.end());
   // The carry-through wake: fins whose trailing edge is at the base shed, besides their own
   // wakes, a strip across the base in each fin's plane, from the base corner to the axis (thick
   // trailing-edge segments between the base panels either side of the fin's node line, wake

@@ -95,6 +95,12 @@ struct FinnedBodySpec {
   // Fins whose trailing edge is at the base also shed a carry-through wake across the base
   // (thick trailing-edge segments in each fin's plane, corner to axis; finnedBodyMesh).
   bool base_wake = true;
+  // The flat base as an open (separated) base, PanelMesh::open_base_panels (the default: no
+  // source, the free stream passes through it, as the separated base flow and slender-body
+  // theory have it); false: a wall (sources cancel the normal flow there: a sink disk whose
+  // sharp corner flow the Goethert stretch tilts into the fins at high subsonic Mach numbers,
+  // so that the fins' loads did not converge at M 0.95: tests/mutual/thin_store_test.cpp).
+  bool open_base = true;
 };
 PanelMesh finnedBodyMesh(const FinnedBodySpec& spec);
 // One fin's planform area (exposed, flat) and the body radius at x (from the nose) on the

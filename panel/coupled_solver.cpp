@@ -70,6 +70,11 @@ void checkMesh(const PanelMesh& mesh, const std::string& what) {
         te.node_a >= nn || te.node_b < 0 || te.node_b >= nn)
       meshError(what, fmt::format("trailing-edge segment {} names a panel or node that does not exist", s));
   }
+  for (int p : mesh.open_base_panels) {
+    if (p < 0 || p >= np) meshError(what, fmt::format("open base panel {} does not exist", p));
+    if (mesh.components[mesh.component_of_panel[p]].kind == SurfaceKind::ThinOpen)
+      meshError(what, fmt::format("open base panel {} is on a thin sheet: only a thick body has a base", p));
+  }
 }
 
 // One body's singularities in the solver's (stretched) frame: the columns of a block.
@@ -95,7 +100,7 @@ struct Stretch {
 // The panels and wake of a mesh (aircraft axes, physical) in the stretched frame, with the
 // same conventions as PanelSystem (panel/solver.cpp): quads on their mean plane, wake panels
 // signed towards the upper side of their trailing-edge segment, sigma = -e.n (minus the
-// inlet's mass-flow ratio on an inlet face), degenerate wake panels dropped.
+// inlet's mass-flow ratio on an inlet face; 0 on an open base), degenerate wake panels dropped.
 PanelSet makePanelSet(const PanelMesh& mesh, const Stretch& st, double inlet_mfr) {
   PanelSet s;
   const int n = mesh.panelCount();
@@ -105,6 +110,9 @@ PanelSet makePanelSet(const PanelMesh& mesh, const Stretch& st, double inlet_mfr
   std::vector<char> inlet(n, 0);
   for (int p : mesh.inlet_face_panels)
     if (p >= 0 && p < n) inlet[p] = 1;
+  std::vector<char> open_base(n, 0);  // PanelMesh::open_base_panels (checkMesh): no source
+  for (int p : mesh.open_base_panels)
+    if (p >= 0 && p < n) open_base[p] = 1;
   std::vector<Eigen::Vector3d> normal_phys(n), centroid_phys(n);
   for (int p = 0; p < n; ++p) {
     const int nv = mesh.isTriangle(p) ? 3 : 4;
@@ -116,7 +124,7 @@ PanelSet makePanelSet(const PanelMesh& mesh, const Stretch& st, double inlet_mfr
     centroid_phys[p] = phys.centroid;
     s.panels[p] = makePanelGeometry(st(node(0)), st(node(1)), st(node(2)), st(node(3)), nv);
     s.thin[p] = mesh.components[mesh.component_of_panel[p]].kind == SurfaceKind::ThinOpen;
-    if (!s.thin[p]) s.sigma[p] = -st.e.dot(s.panels[p].normal) - (inlet[p] ? inlet_mfr : 0.0);
+    if (!s.thin[p] && !open_base[p]) s.sigma[p] = -st.e.dot(s.panels[p].normal) - (inlet[p] ? inlet_mfr : 0.0);
   }
   const int nte = static_cast<int>(mesh.trailing_edges.size());
   std::vector<Eigen::Vector3d> up(nte);
@@ -394,6 +402,8 @@ PanelMesh combineMeshes(const PanelMesh& a, const PanelMesh& b) {
   c.symmetric_y0 = a.symmetric_y0 || b.symmetric_y0;
   c.inlet_face_panels = a.inlet_face_panels;
   for (int p : b.inlet_face_panels) c.inlet_face_panels.push_back(p + pa);
+  c.open_base_panels = a.open_base_panels;
+  for (int p : b.open_base_panels) c.open_base_panels.push_back(p + pa);
   return c;
 }
 
@@ -717,8 +727,10 @@ void CoupledSystem::Impl::storeSurface(const PanelSet& store, const Eigen::Vecto
     }
     const Eigen::Vector3d grad = detail::tangentGradientFit(pts, g.l, g.m);
     if (!store_thin[i]) {
-      // Per unit free-stream speed: V_inf = e.
-      const Eigen::Vector3d v = st.e - st.e.dot(g.normal) * g.normal + grad;
+      // Per unit free-stream speed: V_inf = e. Normal: e.n + sigma, zero on a wall; an open
+      // base (PanelMesh::open_base_panels, sigma = 0) passes the free stream's normal part.
+      const double vn = st.e.dot(g.normal) + store.sigma[i];
+      const Eigen::Vector3d v = st.e - st.e.dot(g.normal) * g.normal + grad + vn * g.normal;
       out.store_cp[i] = (1.0 - v.squaredNorm()) / beta2;
     } else {
       // A sheet's two sides: the mean (principal value at the centroid) +- half the jump's

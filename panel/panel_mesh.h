@@ -62,6 +62,13 @@ struct PanelMesh {
   // treats them as plugged (a wall) or swallowing the case's mass-flow ratio
   // ([panel_method] inlet). Empty: no inlet face.
   std::vector<int> inlet_face_panels;
+  // Panels of an open (separated) flat base of a thick body, e.g. a store's blunt base: no
+  // source (sigma = 0), so the free stream's normal velocity passes through them and the
+  // outer flow leaves the base edge as if the body went on downstream as a constant-area
+  // stream tube, as the separated base flow and slender-body theory have it, instead of
+  // turning round the sharp base corner into a sink disk (a wall base). Why this matters at
+  // high subsonic Mach numbers: docs/mutual-interference.md (M 0.95 and the base). Empty: none.
+  std::vector<int> open_base_panels;
   // Provenance when overlapping components were trimmed into one closed body
   // ([panelling] trim): `components` are then the closed bodies the solver sees (a wing,
   // pylon, inlet and fuselage that overlap make one body), and `parts` the case's

@@ -39,6 +39,7 @@ struct PanelProblem {
   std::vector<PanelGeometry> panels;       // stretched frame
   std::vector<bool> thin;                  // Neumann rows (thin sheets)
   std::vector<bool> inlet;                 // inlet-face panels
+  std::vector<bool> open_base;             // open-base panels (no source)
   double inlet_mfr = 0.0;
   std::vector<PanelGeometry> wake;         // stretched frame
   std::vector<int> wake_segment;           // TE segment of each wake panel
@@ -494,10 +495,18 @@ PanelSystem::PanelSystem(const PanelMesh& mesh_in, const FlightCondition& fc,
   pb->thin_edges = detail::thinSheetEdges(mesh, pb->thin, pb->symmetric);
 
   // Source strengths per unit speed: sigma = dphi/dn = V_n,total - V_inf.n, with V_n,total
-  // = 0 on a solid wall and -MFR |V_inf| on an inlet face (flow into the face).
+  // = 0 on a solid wall, -MFR |V_inf| on an inlet face (flow into the face) and V_inf.n on
+  // an open base (sigma = 0).
   im.sigma_unit = Eigen::VectorXd::Zero(n);
+  // An open base (PanelMesh::open_base_panels) has no source: the free stream passes through.
+  pb->open_base.assign(n, false);
+  for (int p : mesh.open_base_panels) {
+    if (p < 0 || p >= n) meshError(fmt::format("open base panel {} does not exist", p));
+    if (pb->thin[p]) meshError(fmt::format("open base panel {} is on a thin sheet: only a thick body has a base", p));
+    pb->open_base[p] = true;
+  }
   for (int p = 0; p < n; ++p) {
-    if (pb->thin[p]) continue;
+    if (pb->thin[p] || pb->open_base[p]) continue;
     im.sigma_unit[p] = -e.dot(pb->panels[p].normal) - (pb->inlet[p] ? pb->inlet_mfr : 0.0);
   }
 
@@ -695,7 +704,7 @@ FlowSolution PanelSystem::solve(const Eigen::Vector3d& freestream_mps) const {
   sol.wake_phys_ = sol.wake_mu_ / pb.beta;
   sol.sigma_phys_.resize(n);
   for (int p = 0; p < n; ++p)
-    sol.sigma_phys_[p] = pb.thin[p] ? 0.0
+    sol.sigma_phys_[p] = pb.thin[p] || pb.open_base[p] ? 0.0
                                     : -freestream_mps.dot(pb.normal_phys.row(p).transpose()) -
                                           (pb.inlet[p] ? pb.inlet_mfr * speed : 0.0);
 

@@ -9,6 +9,8 @@
 //    (Kutta condition; for a thin sheet mu_upper alone);
 //  - inlet faces: plugged (solid) or swallowing the mass-flow ratio times the free-stream
 //    flux (a prescribed normal velocity);
+//  - open bases (PanelMesh::open_base_panels): no source, the free stream passes through
+//    (a separated blunt base as a constant-area stream tube, not a sink disk);
 //  - symmetry plane y = 0 by images when PanelMesh::symmetric_y0;
 //  - compressibility by the Goethert rule: the geometry is stretched along the free stream
 //    by 1/beta (beta = sqrt(1 - M^2)), the incompressible problem solved there, and

@@ -23,17 +23,7 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 
 using mutual_test::pose;
-
-// A small half aircraft (thick wing with a sharp trailing edge and its wake, over a half
-// body): 8 x 8 wing panels per side, 12 x 12 body.
-PanelMesh smallAircraft() {
-  WingBodySpec s;
-  s.n_chord_side = 8;
-  s.n_span = 8;
-  s.n_axial = 12;
-  s.n_around = 12;
-  return wingBodyHalfMesh(s);
-}
+using mutual_test::smallAircraft;
 
 double relMaxDiff(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
   return (a - b).cwiseAbs().maxCoeff() / b.cwiseAbs().maxCoeff();

@@ -27,6 +27,7 @@ constexpr double kPi = std::numbers::pi;
 constexpr double kDeg = kPi / 180.0;
 
 using mutual_test::pose;
+using mutual_test::smallAircraft;
 
 FlightCondition condition(double mach, double alpha_deg, double speed = 100.0) {
   FlightCondition fc;
@@ -42,16 +43,6 @@ double relMaxDiff(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
 
 double helmbold(double aspect) { return 2.0 * kPi * aspect / (2.0 + std::sqrt(aspect * aspect + 4.0)); }
 
-// A small half aircraft (thick wing with its wake over a half body), as
-// tests/mutual/coupled_solver_test.cpp.
-PanelMesh smallAircraft() {
-  WingBodySpec s;
-  s.n_chord_side = 8;
-  s.n_span = 8;
-  s.n_axial = 12;
-  s.n_around = 12;
-  return wingBodyHalfMesh(s);
-}
 
 // An aircraft too far away to matter (10 km below): the store-alone solves ignore it anyway.
 PanelMesh farAircraft() { return transformMesh(cubeSphereMesh(0.1, 2), pose({0, 0, 1e4}, 0, 0, 0)); }
@@ -263,7 +254,8 @@ TEST(FinnedBody, MeshHasRootsOnTheBodyAndTrailingEdges) {
 // force and no moment, by the mesh's two mirror planes: the six loads vanish to round-off,
 // the thin fins' Kutta-Joukowski forces included, at roll 0 (+) and 45 deg (X), M 0 and 0.95
 // (where the thick 4 % fins under Dirichlet panels gave |CN| 4, |Cm| 12 on the Eglin store:
-// docs/mutual-interference.md). CA is not zero (a flat base in potential flow): not checked.
+// docs/mutual-interference.md). CA is not checked (measured 0.02-0.05 with the open base; a
+// wall base in potential flow gave -0.7 at M 0 and -7.6 at M 0.95).
 TEST(FinnedBody, AloneAtZeroIncidenceCarriesNoLoad) {
   for (double roll : {0.0, 45.0}) {
     const PanelMesh store = finnedBodyMesh(finnedStore(roll, 8, 6));
@@ -306,11 +298,14 @@ TEST(FinnedBody, NormalForceSlopeAgainstSlenderBodyTheoryAndRoll) {
       std::printf("finned body roll %.0f, alpha %.0f deg: CN %.4f (body alone %.1e), CY %.1e, Cm %.4f, Cn %.1e, Cl %.1e; "
                   "fins' CN_alpha %.3f /rad vs slender-body W(B)+B(W) %.3f (ratio %.3f)\n",
                   roll, alpha_deg, c[2], b[2], c[1], c[4], c[5], c[3], cna[r][k], wb_theory, cna[r][k] / wb_theory);
-      // The body alone: d'Alembert would give 0; measured CN 0.0146 per degree (0.84 /rad,
-      // 6 % of the fins' contribution): the panelling's error at the flat base's corner (the
-      // gradient stencil does not difference across it: tests/mutual/store_surface_test.cpp),
-      // and the reason the fins' part is taken as the difference of the two.
-      EXPECT_LT(std::abs(b[2]), 0.016 * alpha_deg);
+      // The body alone: measured CN 0.0171 per degree (0.98 /rad, 8 % of the fins'
+      // contribution; 0.0146 with a wall base). With the open base (FinnedBodySpec::open_base)
+      // slender-body theory would give the base's 2 /rad if the cross-flow potential went on
+      // in a wake behind the base; the panel model sheds none there (only the fins'
+      // carry-through strips), and the flat base's corner is where the gradient stencil
+      // stops (tests/mutual/store_surface_test.cpp): the reason the fins' part is taken as
+      // the difference of the two.
+      EXPECT_LT(std::abs(b[2]), 0.018 * alpha_deg);
       // No side force, yawing or rolling moment in the pitch plane (+ and X are both mirror
       // symmetric in it): round-off.
       EXPECT_LT(std::abs(c[1]) + std::abs(c[3]) + std::abs(c[5]), 1e-9);
@@ -319,9 +314,10 @@ TEST(FinnedBody, NormalForceSlopeAgainstSlenderBodyTheoryAndRoll) {
     // to 5e-4 relative (the wake leaves along the stream, so the geometry changes with alpha).
     EXPECT_NEAR(cna[r][1], cna[r][0], 2e-3 * cna[r][0]);
   }
-  // Against slender-body theory: measured ratio 0.932 at these 8 x 6 fin panels (0.66
-  // without the carry-through wake across the base, FinnedBodySpec::base_wake; 0.86 with it
-  // but the body's stations not at the fins' root stations). Slender-body theory is high at
+  // Against slender-body theory: measured ratio 0.893 at these 8 x 6 fin panels (0.932 with
+  // a wall base; 0.66 without the carry-through wake across the base,
+  // FinnedBodySpec::base_wake; 0.86 with it but the body's stations not at the fins' root
+  // stations). Slender-body theory is high at
   // finite span: for the combination's aspect ratio (2 s_m)^2 / S_planform = 1.33,
   // Helmbold's lifting-surface slope is 0.91 of slender theory's pi A / 2 (for the exposed
   // pair's 1.07: 0.94), so 0.91-0.94 is what a lifting-surface answer should give. Held to
@@ -341,19 +337,21 @@ TEST(FinnedBody, NormalForceSlopeAgainstSlenderBodyTheoryAndRoll) {
 // spanwise per fin: 4 x 3, 8 x 6, 16 x 12), the body's panels around refined with them (8,
 // 16, 32: the fins' root panels stay about as wide as the body's panels beside them; with
 // the body fixed at 16 around, refining the fins alone moved CN by -8 %, -4 %, -5 % per step,
-// measured), M 0 and 0.6: the changes fall with refinement (the thick 4 % fins under
+// measured), M 0, 0.6 and 0.95: the changes fall with refinement (the thick 4 % fins under
 // Dirichlet panels did not converge: docs/mutual-interference.md).
 //
-// Not converged, and so not asserted: M 0.95. There CN goes 1.16, 0.73, 0.45 and Cm -2.9,
-// -1.0, +0.2 over the same three meshes (measured; panel/solver's PanelSystem on the same
-// meshes gives the same trend, and its Trefftz-plane lift falls too: it is the solution,
-// not the loads), while the flat wing alone converges at M 0.95 to 4 % of Helmbold's
-// compressible slope and the finned body converges at M 0 and 0.6. The fins' chordwise
-// refinement does it (8 x 12 fins: 0.68; 4 x 12: 0.96): the junction of the sheets with
-// the Dirichlet body under the Goethert stretch (1 / beta = 3.2) is the open question.
+// M 0.95 did not converge while the flat base was a wall (CN 1.16, 0.73, 0.45; Cm -2.9,
+// -1.0, +0.2): the Goethert stretch along a stream at alpha to the axis tilts the stretched
+// base (1.1 deg per 0.5 deg of alpha at 1 / beta = 3.2), and a wall base is a sink disk
+// with a singular corner flow that the tilt turns into the fins' trailing-edge panels
+// beside it, the more so the finer they are (FinnedBody.BaseTiltDrivesTheM095Defect). The
+// base is now open (FinnedBodySpec::open_base: no source, the separated base's model).
 TEST(FinnedBody, FinPanelConvergence) {
   const int counts[3][3] = {{4, 3, 8}, {8, 6, 16}, {16, 12, 32}};
-  for (double mach : {0.0, 0.6}) {
+  double cn_fine[3] = {0, 0, 0};
+  const double machs[3] = {0.0, 0.6, 0.95};
+  for (int im = 0; im < 3; ++im) {
+    const double mach = machs[im];
     double cn[3], cm[3];
     for (int k = 0; k < 3; ++k) {
       CoupledSystem sys(farAircraft(), finnedBodyMesh(finnedStore(45.0, counts[k][0], counts[k][1], 4, counts[k][2])),
@@ -364,15 +362,153 @@ TEST(FinnedBody, FinPanelConvergence) {
       std::printf("finned body (X), M %.2f, alpha 4 deg, fins %2d x %2d, body %2d around: CN %.4f, Cm %.4f\n", mach,
                   counts[k][0], counts[k][1], counts[k][2], cn[k], cm[k]);
     }
+    cn_fine[im] = cn[2];
     const double dcn1 = cn[1] - cn[0], dcn2 = cn[2] - cn[1], dcm1 = cm[1] - cm[0], dcm2 = cm[2] - cm[1];
-    std::printf("  changes: CN %+.4f then %+.4f, Cm %+.4f then %+.4f\n", dcn1, dcn2, dcm1, dcm2);
-    // Each halving of the panel size at least halves the change in CN (measured below).
-    EXPECT_LT(std::abs(dcn2), 0.5 * std::abs(dcn1)) << mach;
-    // The finest step moves CN by under 4 % and Cm by under 5 % (measured CN 1.9 % at M 0,
-    // 3.5 % at M 0.6; Cm 0.2 %, 3.3 %; the step before: CN 6 %, 9 %).
-    EXPECT_LT(std::abs(dcn2), 0.04 * std::abs(cn[2])) << mach;
-    EXPECT_LT(std::abs(dcm2), 0.05 * std::abs(cm[2])) << mach;
+    std::printf("  changes: CN %+.4f then %+.4f (ratio %.2f), Cm %+.4f then %+.4f (ratio %.2f)\n", dcn1, dcn2,
+                dcn2 / dcn1, dcm1, dcm2, dcm2 / dcm1);
+    // First-order convergence in the panel size: each halving about halves the change in CN
+    // (measured ratios 0.52, 0.52, 0.51 at M 0, 0.6, 0.95; the wall base gave 0.30, 0.39 and,
+    // not converging, 0.65), and Cm's falls faster (0.33, 0.34, 0.38). Held below 0.6 / 0.45.
+    EXPECT_LT(std::abs(dcn2), 0.6 * std::abs(dcn1)) << mach;
+    EXPECT_LT(std::abs(dcm2), 0.45 * std::abs(dcm1)) << mach;
+    // The finest step moves CN by under 7 % and Cm by under 10 % (measured CN 3.9 %, 4.3 %,
+    // 6.1 %; Cm 5.0 %, 5.6 %, 9.2 %; the wall base at M 0.95: CN 62 %, Cm 600 %).
+    EXPECT_LT(std::abs(dcn2), 0.07 * std::abs(cn[2])) << mach;
+    EXPECT_LT(std::abs(dcm2), 0.10 * std::abs(cm[2])) << mach;
   }
+  // Slender-body theory has a low-aspect-ratio finned body's CN_alpha independent of Mach
+  // (beta A small makes it more slender); the lifting surface rises towards it: the exposed
+  // pair as a wing alone under this panel method rises by 11 % from M 0 to 0.95
+  // (FinnedBody.ExposedFinPairAsAWingConverges, 1.58 -> 1.76 /rad), Helmbold by 6 %.
+  // Measured here 1.146 (the wall base: 0.47). Held to [1.0, 1.2].
+  std::printf("CN at M 0.95 / M 0 (finest): %.4f\n", cn_fine[2] / cn_fine[0]);
+  EXPECT_GT(cn_fine[2] / cn_fine[0], 1.0);
+  EXPECT_LT(cn_fine[2] / cn_fine[0], 1.2);
+}
+
+// The finned body's fins' CN_alpha at M 0.95 against slender-body theory (as
+// NormalForceSlopeAgainstSlenderBodyTheoryAndRoll at M 0): fins-on minus body-alone at the
+// finest mesh of FinPanelConvergence, roll 45, alpha 4 deg, against L_W(B) + L_B(W). At
+// M 0.95 the combination's beta A is 0.42, where Helmbold's slope is 0.988 of slender
+// theory's, and this panel method puts the exposed pair alone at 1.05 of slender theory
+// (FinnedBody.ExposedFinPairAsAWingConverges: 1.760 against pi A / 2 = 1.676): so 0.93-1.05
+// is the band a converged answer should fall in. Measured 0.987.
+TEST(FinnedBody, NormalForceSlopeAtM095AgainstSlenderBodyTheory) {
+  const double a = 0.1, s_m = 0.3, S = kPi * a * a;
+  const double wb_theory = 2.0 * kPi * s_m * s_m * std::pow(1.0 - a * a / (s_m * s_m), 2) / S;  // per rad
+  const Eigen::Matrix3d R = pose({0, 0, 0}, 0, 4.0, 0).linear();
+  CoupledSystem sys(farAircraft(), finnedBodyMesh(finnedStore(45.0, 16, 12, 4, 32)), condition(0.95, 0.0));
+  CoupledSystem body(farAircraft(), finnedBodyMesh(finnedStore(45.0, 16, 12, 0, 32)), condition(0.95, 0.0));
+  const auto c = coefficients(sys.solveStoreAlone(R).forces, a);
+  const auto b = coefficients(body.solveStoreAlone(R).forces, a);
+  const double ratio = (c[2] - b[2]) / (4.0 * kDeg) / wb_theory;
+  std::printf("finned body M 0.95, alpha 4: CN %.4f, body alone %.4f; fins' CN_alpha / slender-body %.3f\n", c[2], b[2],
+              ratio);
+  EXPECT_GT(ratio, 0.93);
+  EXPECT_LT(ratio, 1.05);
+}
+
+// Experiment 1 of the M 0.95 study, kept: the exposed fin pair (the two fins joined at the
+// root, no body: a clipped delta of aspect ratio 1.07, trailing edge unswept, the fins'
+// cosine chordwise and sine spanwise spacing) as a flat wing alone converges at M 0 and at
+// M 0.95 (beta A = 0.33) under the same refinement (4 x 3, 8 x 6, 16 x 12 per half), so the
+// thin-sheet lattice at low beta A is not what failed. Against Helmbold's slope at M 0
+// (1.571; measured 1.581, +0.7 %) and slender-body theory's pi A / 2 at M 0.95 (the limit
+// beta A -> 0, 1.676; measured 1.760, +5 %: this lattice's answer at very low beta A, and
+// the reference band of NormalForceSlopeAtM095AgainstSlenderBodyTheory).
+TEST(FinnedBody, ExposedFinPairAsAWingConverges) {
+  const int counts[3][2] = {{4, 3}, {8, 6}, {16, 12}};
+  const double cr = 0.6, ct = 0.15, semispan = 0.2;
+  const double area = 2.0 * semispan * 0.5 * (cr + ct), A = 4.0 * semispan * semispan / area;
+  for (double mach : {0.0, 0.95}) {
+    double cla[3];
+    for (int k = 0; k < 3; ++k) {
+      const int nc = counts[k][0], ns = counts[k][1], nj = 2 * ns + 1;
+      PanelMesh m;  // stations as finnedBodyMesh's fins; normal up (-z), TE at x = 0
+      m.nodes.resize((nc + 1) * nj, 3);
+      auto id = [&](int i, int j) { return i * nj + j; };
+      for (int i = 0; i <= nc; ++i) {
+        const double frac = i == nc ? 1.0 : 0.5 * (1.0 - std::cos(kPi * i / nc));
+        for (int j = 0; j < nj; ++j) {
+          const int jj = std::abs(j - ns);
+          const double eta = (j < ns ? -1.0 : 1.0) * (jj == ns ? 1.0 : std::sin(0.5 * kPi * jj / ns));
+          const double c = cr + std::abs(eta) * (ct - cr);
+          m.nodes.row(id(i, j)) << c * (1.0 - frac), eta * semispan, 0.0;
+        }
+      }
+      m.panels.resize(nc * 2 * ns, 4);
+      int p = 0;
+      for (int i = 0; i < nc; ++i)
+        for (int j = 0; j < 2 * ns; ++j, ++p) {
+          m.panels.row(p) << id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1);
+          if (i == nc - 1) m.trailing_edges.push_back({id(nc, j), id(nc, j + 1), p, -1});
+        }
+      m.component_of_panel.assign(p, 0);
+      m.components.push_back({"fin pair", geometry::Role::Store, SurfaceKind::ThinOpen, false});
+      ReferenceGeometry ref;
+      ref.area_m2 = area;
+      cla[k] = solveFlow(m, condition(mach, 4.0)).totalLoads(ref).CL / (4.0 * kDeg);
+      std::printf("exposed fin pair (A %.2f) alone, M %.2f, %2d x %2d: CL_alpha %.4f /rad\n", A, mach, nc, ns, cla[k]);
+    }
+    // Changes -0.124, -0.073 at M 0 and -0.180, -0.104 at M 0.95 (measured): falling.
+    EXPECT_LT(std::abs(cla[2] - cla[1]), 0.65 * std::abs(cla[1] - cla[0])) << mach;
+    if (mach == 0.0) EXPECT_NEAR(cla[2], helmbold(A), 0.02 * helmbold(A));
+    else EXPECT_NEAR(cla[2], 0.5 * kPi * A, 0.07 * 0.5 * kPi * A);
+  }
+}
+
+// Experiment 2, kept: the Goethert rule is implemented exactly. The M 0.95 solve of the
+// store pitched 4 deg in a stream along -x is the M 0 solve of the same mesh physically
+// stretched by 1 / beta along the stream (the wake as long in the stretched frame), the
+// doublet strengths scaled by beta (phi = phi' / beta): measured 2e-13 of the largest.
+// The stretch along a stream at alpha to the axis is NOT the store stretched along its own
+// axis at the incidence beta alpha (the two differ by a shear that tilts the base), which
+// converged with the wall base where the former did not.
+TEST(FinnedBody, GoethertIsTheStretchedIncompressibleSolve) {
+  const double beta = std::sqrt(1.0 - 0.95 * 0.95);
+  const PanelMesh m = transformMesh(finnedBodyMesh(finnedStore(45.0, 8, 6)), pose({0, 0, 0}, 0, 4.0, 0));
+  const FlowSolution f = solveFlow(m, condition(0.95, 0.0));
+  PanelMesh stretched = m;
+  stretched.nodes.col(0) /= beta;
+  PanelMethodOptions o;
+  o.wake_length_m = defaultWakeLength(m) / beta;
+  const FlowSolution g = solveFlow(stretched, condition(0.0, 0.0), o);
+  const double e = relMaxDiff(f.doubletStrength() * beta, g.doubletStrength());
+  std::printf("M 0.95 vs the stretched M 0 solve: doublets %.2e relative\n", e);
+  EXPECT_LT(e, 1e-10);  // LU round-off, measured 2e-13
+}
+
+// Experiment 3, kept: what drives the wall base's defect. The store stretched by 1 / beta
+// along its axis at the incidence atan(beta tan 0.5 deg), M 0; the nodes in the base's plane
+// then sheared by x += 0.019 z, the tilt that the stretch along the stream gives at 0.5 deg.
+// With a wall base the fins' root trailing-edge circulation moves by 32 % at 16 x 6 fin
+// panels (8 % at 4 x 6; shearing everything but the base plane: 2 %, measured); with the
+// open base by under 2 % (measured 0.3 %). The untilted base's sink disk is axisymmetric
+// and does not load the fins: both bases give the same circulation untilted.
+TEST(FinnedBody, BaseTiltDrivesTheM095Defect) {
+  const double beta = std::sqrt(1.0 - 0.95 * 0.95);
+  const double alpha_s = std::atan(beta * std::tan(0.5 * kDeg)) / kDeg;
+  double change[2];
+  for (int open = 0; open < 2; ++open) {
+    FinnedBodySpec spec = finnedStore(45.0, 16, 6);
+    spec.open_base = open == 1;
+    PanelMesh m = finnedBodyMesh(spec);
+    m.nodes.col(0) /= beta;
+    const double x_base = m.nodes.col(0).minCoeff();
+    PanelMesh tilted = m;
+    for (int i = 0; i < m.nodes.rows(); ++i)
+      if (std::abs(m.nodes(i, 0) - x_base) < 1e-9) tilted.nodes(i, 0) += 0.019 * m.nodes(i, 2);
+    PanelMethodOptions o;
+    o.wake_length_m = 40.0 / beta;
+    const int root_te = 4 * 3 + 2 * 6;  // fin 2's root trailing-edge segment (after 4 x 3 base strips and fin 1)
+    const double w0 = solveFlow(m, condition(0.0, alpha_s), o).wakeStrength()[root_te];
+    const double w1 = solveFlow(tilted, condition(0.0, alpha_s), o).wakeStrength()[root_te];
+    change[open] = std::abs(w1 - w0) / std::abs(w0);
+    std::printf("%s base: fin root TE circulation %.4f, with the base tilted %.4f (%.1f %%)\n", open ? "open" : "wall", w0,
+                w1, 100.0 * change[open]);
+  }
+  EXPECT_GT(change[0], 0.15);
+  EXPECT_LT(change[1], 0.02);
 }
 
 }  // namespace

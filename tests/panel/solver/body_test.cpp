@@ -4,6 +4,7 @@
 // times the tangential free stream, exact for ellipsoids), images in y = 0, and the
 // named failures of bad input.
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <random>
 
@@ -264,6 +265,28 @@ TEST(Solver, IterativeMatchesDense) {
             1e-6 * a.doubletStrength().cwiseAbs().maxCoeff());
 }
 
+// The flux of the perturbation velocity that linearised compressible flow conserves
+// (beta^2 u_x + v_y + w_z = 0, x along the stream, here the x axis: that of (beta^2 u, v, w),
+// the stretched problem's velocity flux; the plain flux at M 0) through a sphere of radius r
+// about the origin, by the midpoint rule on 40 x 80 points (1 % on the inlet test's flux).
+double fluxThroughSphere(const FlowSolution& sol, double r) {
+  const double beta2 = 1.0 - sol.mach() * sol.mach();
+  const int nt = 40, nph = 80;
+  Eigen::MatrixX3d pts(nt * nph, 3);
+  Eigen::VectorXd w(nt * nph);
+  for (int i = 0; i < nt; ++i)
+    for (int j = 0; j < nph; ++j) {
+      const double th = kPi * (i + 0.5) / nt, ph = 2 * kPi * (j + 0.5) / nph;
+      pts.row(i * nph + j) = r * Eigen::Vector3d(std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th));
+      w[i * nph + j] = r * r * std::sin(th) * (kPi / nt) * (2 * kPi / nph);
+    }
+  const Eigen::MatrixX3d v = sol.perturbationVelocity_mps(pts);
+  double flux = 0.0;
+  for (int k = 0; k < pts.rows(); ++k)
+    flux += w[k] * (beta2 * v(k, 0) * pts(k, 0) + v(k, 1) * pts(k, 1) + v(k, 2) * pts(k, 2)) / r;
+  return flux;
+}
+
 TEST(Solver, InletMassFlowSwallowsTheStatedFlux) {
   // A sphere whose front cap is an inlet face: with mass-flow ratio 0.6 the face's normal
   // velocity is -0.6 V_inf (flow into the face); plugged, the face is a wall.
@@ -290,24 +313,74 @@ TEST(Solver, InletMassFlowSwallowsTheStatedFlux) {
   // -MFR V A_face (the doublets and the wall sources carry no net flux).
   double a_face = 0;
   for (int p : mesh.inlet_face_panels) a_face += sol.panelAreas_m2()[p];
-  const int nt = 40, nph = 80;
-  Eigen::MatrixX3d pts(nt * nph, 3);
-  Eigen::VectorXd w(nt * nph);
-  for (int i = 0; i < nt; ++i)
-    for (int j = 0; j < nph; ++j) {
-      const double th = kPi * (i + 0.5) / nt, ph = 2 * kPi * (j + 0.5) / nph;
-      pts.row(i * nph + j) = 3.0 * Eigen::Vector3d(std::sin(th) * std::cos(ph),
-                                                   std::sin(th) * std::sin(ph), std::cos(th));
-      w[i * nph + j] = 9.0 * std::sin(th) * (kPi / nt) * (2 * kPi / nph);
-    }
-  const Eigen::MatrixX3d v = sol.perturbationVelocity_mps(pts);
-  double flux = 0;
-  for (int k = 0; k < pts.rows(); ++k) flux += w[k] * v.row(k).dot(pts.row(k)) / 3.0;
+  const double flux = fluxThroughSphere(sol, 3.0);
   std::printf("inlet: flux %.5f, swallowed %.5f\n", flux, -6.0 * a_face);
   EXPECT_NEAR(flux, -6.0 * a_face, 0.01 * 6.0 * a_face);  // midpoint rule, 3200 points
   const FlowSolution plugged = solveFlow(mesh, fc);
   for (int p : mesh.inlet_face_panels)
     EXPECT_NEAR(plugged.panelVelocity_mps().row(p).dot(plugged.panelNormals().row(p)), 0.0, 1e-9);
+}
+
+// An open base (PanelMesh::open_base_panels: no source) passes the free stream's normal
+// velocity, so the body acts as a semi-infinite one: the flux of the perturbation velocity
+// through a sphere round it is the base's outflow V A_base (the wall base's: zero), and
+// with the base corner's turning gone the axial force is nearly d'Alembert's zero for a
+// semi-infinite body (its cylinder's remaining pressure integral behind the base is
+// small). The ogive-cylinder of tests/mutual/thin_store_test.cpp without fins (a = 0.1 m,
+// 2 m), axial flow, M 0 and 0.95; a base panel on a thin sheet or out of range is refused.
+TEST(Solver, OpenBasePassesTheFreeStream) {
+  FinnedBodySpec spec;
+  spec.length_m = 2.0;
+  spec.radius_m = 0.1;
+  spec.nose_length_m = 0.4;
+  spec.cg_from_nose_m = 1.0;
+  spec.n_axial = 40;
+  spec.n_around = 16;
+  spec.fin_count = 0;
+  const double S = kPi * 0.01, V = 10.0;
+  for (bool open : {true, false}) {
+    spec.open_base = open;
+    const PanelMesh mesh = finnedBodyMesh(spec);
+    EXPECT_EQ(mesh.open_base_panels.size(), open ? 3u * 16u : 0u);  // 3 rings across the base
+    for (double mach : {0.0, 0.95}) {
+      FlightCondition fc;
+      fc.freestream_mps = Eigen::Vector3d(-V, 0.0, 0.0);
+      fc.mach = mach;
+      const FlowSolution sol = solveFlow(mesh, fc);
+      double a_base = 0.0;
+      for (int p : mesh.open_base_panels) {
+        a_base += sol.panelAreas_m2()[p];
+        // The free stream passes: normal velocity V_inf.n (= V, the base faces aft).
+        EXPECT_NEAR(sol.panelVelocity_mps().row(p).dot(sol.panelNormals().row(p)), V, 1e-9);
+      }
+      const double flux = fluxThroughSphere(sol, 3.0);
+      const double ca = sol.totalLoads(ReferenceGeometry{}).force_N.x() / (-0.5 * 1.225 * V * V * S);
+      std::printf("%s base, M %.2f: perturbation flux %.5f (V A_base %.5f), CA %.4f\n", open ? "open" : "wall", mach,
+                  flux, V * a_base, ca);
+      if (open) {
+        // Midpoint rule over 3,200 points on the sphere: measured 2.3e-4 and 3.3e-4 relative
+        // (M 0, 0.95); held to 1 %, as the inlet test.
+        EXPECT_NEAR(flux, V * a_base, 0.01 * V * a_base) << mach;
+        // Measured CA 0.008 (M 0), 0.020 (M 0.95); the wall base: -0.71, -7.4.
+        EXPECT_LT(std::abs(ca), 0.05) << mach;
+      } else {
+        EXPECT_LT(std::abs(flux), 1e-3 * V * S) << mach;  // measured 3e-5 at most
+        EXPECT_GT(std::abs(ca), 0.5) << mach;
+      }
+    }
+  }
+  PanelMesh bad = finnedBodyMesh(spec);
+  bad.open_base_panels = {bad.panelCount()};
+  EXPECT_NE(errorOf([&] { solveFlow(bad, FlightCondition{}); }).find("open base panel"), std::string::npos);
+  spec.fin_count = 4;  // the fins of tests/mutual/thin_store_test.cpp
+  spec.fin_root_le_x_from_nose_m = 1.4;
+  spec.fin_root_chord_m = 0.6;
+  spec.fin_tip_le_x_from_nose_m = 1.85;
+  spec.fin_tip_chord_m = 0.15;
+  spec.fin_tip_radius_m = 0.3;
+  PanelMesh on_fin = finnedBodyMesh(spec);
+  on_fin.open_base_panels = {on_fin.panelCount() - 1};  // a fin's panel
+  EXPECT_NE(errorOf([&] { solveFlow(on_fin, FlightCondition{}); }).find("on a thin sheet"), std::string::npos);
 }
 
 }  // namespace
