@@ -326,8 +326,10 @@ TEST(Solver, InletMassFlowSwallowsTheStatedFlux) {
 // through a sphere round it is the base's outflow V A_base (the wall base's: zero), and
 // with the base corner's turning gone the axial force is nearly d'Alembert's zero for a
 // semi-infinite body (its cylinder's remaining pressure integral behind the base is
-// small). The ogive-cylinder of tests/mutual/thin_store_test.cpp without fins (a = 0.1 m,
-// 2 m), axial flow, M 0 and 0.95; a base panel on a thin sheet or out of range is refused.
+// small), and the base carries no stagnation pressure (a wall base's Cp is 1 / beta^2 at
+// its centre). The ogive-cylinder of tests/mutual/thin_store_test.cpp without fins
+// (a = 0.1 m, 2 m), axial flow, M 0 and 0.95; a base panel on a thin sheet or out of range
+// is refused.
 TEST(Solver, OpenBasePassesTheFreeStream) {
   FinnedBodySpec spec;
   spec.length_m = 2.0;
@@ -338,6 +340,7 @@ TEST(Solver, OpenBasePassesTheFreeStream) {
   spec.n_around = 16;
   spec.fin_count = 0;
   const double S = kPi * 0.01, V = 10.0;
+  const std::vector<int> base = finnedBodyMesh(spec).open_base_panels;  // the default: open
   for (bool open : {true, false}) {
     spec.open_base = open;
     const PanelMesh mesh = finnedBodyMesh(spec);
@@ -354,18 +357,32 @@ TEST(Solver, OpenBasePassesTheFreeStream) {
         EXPECT_NEAR(sol.panelVelocity_mps().row(p).dot(sol.panelNormals().row(p)), V, 1e-9);
       }
       const double flux = fluxThroughSphere(sol, 3.0);
+      double cp_base = -1e300, cp_base_abs = 0.0;  // the base's largest Cp and |Cp|
+      for (int p : base) {
+        cp_base = std::max(cp_base, sol.panelCp()[p]);
+        cp_base_abs = std::max(cp_base_abs, std::abs(sol.panelCp()[p]));
+      }
+      const double beta2 = 1.0 - mach * mach;
       const double ca = sol.totalLoads(ReferenceGeometry{}).force_N.x() / (-0.5 * 1.225 * V * V * S);
-      std::printf("%s base, M %.2f: perturbation flux %.5f (V A_base %.5f), CA %.4f\n", open ? "open" : "wall", mach,
-                  flux, V * a_base, ca);
+      std::printf("%s base, M %.2f: perturbation flux %.5f (V A_base %.5f), CA %.4f, base Cp max %.3f, |Cp| max %.2e (1 / beta^2 %.3f)\n",
+                  open ? "open" : "wall", mach, flux, V * a_base, ca, cp_base, cp_base_abs, 1.0 / beta2);
       if (open) {
         // Midpoint rule over 3,200 points on the sphere: measured 2.3e-4 and 3.3e-4 relative
         // (M 0, 0.95); held to 1 %, as the inlet test.
         EXPECT_NEAR(flux, V * a_base, 0.01 * V * a_base) << mach;
         // Measured CA 0.008 (M 0), 0.020 (M 0.95); the wall base: -0.71, -7.4.
         EXPECT_LT(std::abs(ca), 0.05) << mach;
+        // No stagnation on the open base: the flow leaves it at the free stream's speed (no
+        // normal perturbation there, sigma = 0 against the interior's phi = 0) and, in axial
+        // flow, with no radial gradient (axisymmetry): |Cp| measured 1.6e-7 and 1.9e-8.
+        EXPECT_LT(cp_base_abs, 1e-3) << mach;
       } else {
         EXPECT_LT(std::abs(flux), 1e-3 * V * S) << mach;  // measured 3e-5 at most
         EXPECT_GT(std::abs(ca), 0.5) << mach;
+        // A wall base is a stagnation region in potential flow (the flow turns round the
+        // corner onto it): Cp' -> 1 at its centre, so Cp -> 1 / beta^2, 10.3 at M 0.95: the
+        // "spikes" of about 10 on the Eglin store's wall base in the mutual mode.
+        EXPECT_GT(cp_base, 0.9 / beta2) << mach;  // measured 0.979 / beta^2 at M 0 and 0.95
       }
     }
   }
