@@ -558,6 +558,8 @@ std::optional<StoreBodyPanelling> conformingStoreBody(const geometry::TriMesh& b
     const int centre = renum[static_cast<std::size_t>(base_apex)];
     m.component_of_panel.assign(bld.panels.size(), 0);
     m.components.push_back({name, geometry::Role::Store, SurfaceKind::ThickClosed, true});
+    if (opt.open_base && base_flat)
+      for (const auto& row : base_panel) m.open_base_panels.insert(m.open_base_panels.end(), row.begin(), row.end());
 
     // The carry-through wake across the base, in each fin's plane from the corner to the
     // centre, for the sets whose trailing edges reach the base.

@@ -42,7 +42,9 @@
 //    its corner, along the meridian: the Eglin fins end 5 mm ahead of it) shed, besides
 //    their own wakes, the carry-through wake across the base (thick trailing-edge segments
 //    in each fin's plane from the corner to the centre, upper on the fin's +n side), as
-//    panel::finnedBodyMesh does and says why; the body itself sheds no other wake.
+//    panel::finnedBodyMesh does and says why; the body itself sheds no other wake;
+//  - a flat base is an open base (PanelMesh::open_base_panels) unless options.open_base is
+//    off, as panel::finnedBodyMesh's.
 // Not a store body this can panel (the result says why and the caller falls back to the
 // general remesher): the body's principal axis more than max_axis_angle_deg off the store
 // axis or its centroid off the axis; a vertex off the revolution surface of the reference
@@ -75,6 +77,11 @@ struct StoreBodyOptions {
   double area_tolerance_rel = 0.03;        // panelled area short of the input's
   double fin_axis_tolerance_rel = 1e-3;    // a fin plane's offset from the axis / R, and angle (rad)
   bool carry_through_wake = true;
+  // A flat base as an open (separated) base, PanelMesh::open_base_panels (no source: the free
+  // stream passes through it), as panel::finnedBodyMesh's default and for its reason (a wall
+  // base is a sink disk whose sharp corner flow the Goethert stretch tilts into fins ending
+  // at the base: docs/mutual-interference.md); false: a wall.
+  bool open_base = true;
 };
 
 // A fin as the body needs it: its plane (normal, a point) and its sheet's root nodes from

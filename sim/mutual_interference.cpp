@@ -456,6 +456,7 @@ panel::PanelMesh panelStoreForMutual(const std::vector<geometry::Component>& com
       }
       panel::StoreBodyOptions bo;
       bo.panel_size_m = caseSize(bc).value_or(size_m);
+      bo.open_base = mo.open_store_base;
       const auto body = panel::conformingStoreBody(bc.mesh, bc.name, body_fins, bo, &why);
       // A root that does not reach the body (finMidSurface keeps the fin's own inner station)
       // is not on the body's node: a gap, not a junction to conform to.

@@ -74,6 +74,9 @@ struct MutualOptions {
   // the fins' roots) when it is a body of revolution about the store axis; false: always the
   // general remesher (panel::panelGeometry), as before (for comparisons; not a case key).
   bool conforming_store_body = true;
+  // The conforming body's flat base open (panel::StoreBodyOptions::open_base); false: a wall
+  // (for comparisons; not a case key).
+  bool open_store_base = true;
 };
 
 // How panelStoreForMutual panelled the store (for reports and tests).

@@ -146,29 +146,31 @@ TEST(MutualVsStrip, FarFieldExpansionErrorAtCarriage) {
 
 // The carriage increment as the store's panels are refined, fins as sheets (the default) on
 // the conforming store body (panel/store_body.h: body panel edges along the fins' roots,
-// every body node on the imported surface): the store at 0.15, 0.10, 0.065, 0.05 m, the fins
-// at the case's 0.1 m capped at the store size, at M 0.95 and (control) M 0.6, on this
-// (0.6 / 0.2 m, pylon 0.07 m) aircraft; the store alone at zero incidence, whose loads are
-// zero by symmetry (X fins, axis along the stream), as the panelling's own error bar; and
-// at M 0.95 the body without its fins at the same sizes.
+// every body node on the imported surface, the flat base open): the store at 0.15, 0.10,
+// 0.065, 0.05 m, the fins at the case's 0.1 m capped at the store size, at M 0.95 and
+// (control) M 0.6, on this (0.6 / 0.2 m, pylon 0.07 m) aircraft; the store alone at zero
+// incidence, whose loads are zero by symmetry (X fins, axis along the stream), as the
+// panelling's own error bar; and at M 0.95 the body without its fins at the same sizes.
 // Measured (docs/mutual-interference.md, "Store-panel convergence at carriage"):
 //   M 0.95  size   CN      Cm      CY      Cn      Cl    | body alone CN    Cn
-//           0.15  +1.158  -1.743  -0.324  -0.375  -0.012 |           +0.493 -0.897
-//           0.10  +1.174  -1.722  -0.339  -0.405  -0.011 |           +0.482 -0.935
-//           0.065 +1.293  -1.614  -0.395  -0.472  -0.012 |           +0.652 -1.045
-//           0.05  +1.286  -1.584  -0.389  -0.498  -0.011 |           +0.677 -1.066
-//   M 0.6   0.15  +0.822  -1.116  -0.203  -0.234  -0.005
-//           0.10  +0.845  -1.107  -0.214  -0.255  -0.005
-//           0.065 +0.915  -1.003  -0.241  -0.297  -0.005
-//           0.05  +0.913  -0.984  -0.239  -0.310  -0.005
-// The store alone: every coefficient but CA below 1e-6 at every size (the panelling is
-// mirror-symmetric; round-off). Before the conforming body (the CGAL body under the same
-// sheets, session 4) CY -0.44, -0.56, -0.85 and Cn -0.28, +0.29, +0.74 at 0.15-0.065 m did
-// not converge. Now the finest change (0.065 -> 0.05 m) is the smallest in all five; it is
-// bounded by the measured (CN 0.007, Cm 0.030, CY 0.006, Cn 0.026, Cl 0.0008) with some
-// room. The 0.10 -> 0.065 m step is the largest, in the finned store at M 0.95 and at M 0.6
-// alike (CN +0.12, +0.07; Cm +0.11, +0.10) and in the body alone (CN +0.17): the 0.03-m gap
-// under the pylon being resolved, not the fins and not the Mach number.
+//           0.15  +0.996  -1.391  -0.296  -0.406  -0.009 |           +0.473 -0.875
+//           0.10  +1.012  -1.370  -0.312  -0.435  -0.009 |           +0.461 -0.912
+//           0.065 +1.127  -1.194  -0.365  -0.530  -0.010 |           +0.626 -1.021
+//           0.05  +1.120  -1.163  -0.361  -0.554  -0.009 |           +0.651 -1.041
+//   M 0.6   0.15  +0.751  -0.990  -0.194  -0.233  -0.004
+//           0.10  +0.773  -0.982  -0.204  -0.254  -0.004
+//           0.065 +0.842  -0.863  -0.231  -0.303  -0.004
+//           0.05  +0.841  -0.846  -0.229  -0.314  -0.004
+// The store alone: every coefficient but CA below 1e-6 at every size (measured 2.4e-13,
+// Cl 4.4e-9: the panelling is mirror-symmetric; round-off). Before the conforming body (the
+// CGAL body under the same sheets, session 4) CY -0.44, -0.56, -0.85 and Cn -0.28, +0.29,
+// +0.74 at 0.15-0.065 m did not converge. Now the finest change (0.065 -> 0.05 m) is the
+// smallest in CN, Cm, CY, Cn; it is bounded by the measured (M 0.95: CN 0.007, Cm 0.031,
+// CY 0.004, Cn 0.024, Cl 0.0008) with some room. The 0.10 -> 0.065 m step is the largest,
+// in the finned store at M 0.95 and at M 0.6 alike (CN +0.11, +0.07; Cm +0.18, +0.12) and
+// in the body alone (CN +0.17): the 0.03-m gap under the pylon being resolved, not the fins
+// and not the Mach number. (With a wall base, open_store_base = false, the same study
+// converges alike, CN 1.16-1.29 and Cm -1.74 to -1.58 at M 0.95: the doc's table.)
 TEST(MutualAtCarriage, StorePanelRefinementConverges) {
   mutual_test::SampleCase c = mutual_test::eglinCase({});
   const sim::MutualOptions mo = mutualMode();
@@ -220,8 +222,8 @@ TEST(MutualAtCarriage, StorePanelRefinementConverges) {
     }
     auto change = [&](std::size_t i, double K::*member) { return std::abs(inc[i].*member - inc[i - 1].*member); };
     // CN, Cm, CY, Cn: the finest change the smallest of the three and within the measured
-    // (M 0.95: 0.007, 0.030, 0.006, 0.026; M 0.6: 0.002, 0.019, 0.002, 0.013) with room; Cl
-    // is -0.011 (M 0.95) and -0.005 (M 0.6) at every size, its changes 1e-4 to 8e-4
+    // (M 0.95: 0.007, 0.031, 0.004, 0.024; M 0.6: 0.001, 0.017, 0.001, 0.012) with room; Cl
+    // is -0.009 (M 0.95) and -0.004 (M 0.6) at every size, its changes 1e-5 to 8e-4
     // (bounded, not ordered).
     const std::vector<double> bound{0.015, 0.05, 0.012, 0.04, 0.002};
     for (std::size_t q = 0; q < five.size(); ++q) {
@@ -232,7 +234,7 @@ TEST(MutualAtCarriage, StorePanelRefinementConverges) {
     }
     if (transonic) {
       // The body without fins: the same gap-resolving step at 0.065 m, then the finest two
-      // within the measured (CN 0.025, Cm 0.006, CY 0.005, Cn 0.021, Cl 1e-5) with room.
+      // within the measured (CN 0.026, Cm 0.007, CY 0.006, Cn 0.020, Cl 1e-5) with room.
       for (double K::*member : five) EXPECT_LT(std::abs(body[3].*member - body[2].*member), 0.04);
     }
   }

@@ -263,6 +263,23 @@ TEST(StoreBody, SyntheticFinnedBodyConformsOnTheSurface) {
   // carry-through wake across the base: one segment per base ring per fin (0.14-m base at
   // 0.1 m: 2 rings).
   EXPECT_EQ(info.carry_through_segments, 4 * 2);
+  // The flat base is open (PanelMesh::open_base_panels, as panel::finnedBodyMesh's): exactly
+  // the body's panels facing aft (normal -x).
+  const std::set<int> open(m.open_base_panels.begin(), m.open_base_panels.end());
+  int aft = 0;
+  for (int q = 0; q < m.panelCount(); ++q) {
+    if (m.component_of_panel[q] != 0) continue;
+    auto node = [&](int k) -> Eigen::Vector3d { return m.nodes.row(m.panels(q, k)).transpose(); };
+    const Eigen::Vector3d n = m.isTriangle(q) ? Eigen::Vector3d((node(1) - node(0)).cross(node(2) - node(0)))
+                                              : Eigen::Vector3d((node(2) - node(0)).cross(node(3) - node(1)));
+    // (the outer base ring is tilted by ~4e-6 rad: its corner nodes sit 1e-7 of the length
+    // ahead of the base's plane, on the side triangles, store_body.cpp)
+    const bool faces_aft = n.normalized().x() < -1.0 + 1e-6;
+    aft += faces_aft;
+    EXPECT_EQ(faces_aft, open.count(q) == 1) << q;
+  }
+  EXPECT_GT(aft, 0);
+  EXPECT_EQ(static_cast<int>(open.size()), aft);
 
   // The body's area against the closed form of the revolution: the panelling is inscribed
   // in the 96-sided input (itself (pi/96)^2/6 = 1.8e-4 short), around its n lines the
