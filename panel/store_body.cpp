@@ -354,11 +354,10 @@ std::optional<StoreBodyPanelling> conformingStoreBody(const geometry::TriMesh& b
   // ---- Stations. Fixed ones (per line x), from the nose aft.
   struct Fixed {
     std::vector<double> x;  // per line
-    int group = -1, root_index = -1;
-    bool end = false;
+    int group = -1, root_index = -1;  // the fin set and root node it holds (-1: an end)
   };
   std::vector<Fixed> fixed;
-  fixed.push_back({std::vector<double>(static_cast<std::size_t>(na), x_hi), -1, -1, true});
+  fixed.push_back({std::vector<double>(static_cast<std::size_t>(na), x_hi), -1, -1});
   for (std::size_t g = 0; g < groups.size(); ++g) {
     const auto& members = groups[g];
     const std::size_t nk = fi[members.front()].x.size();
@@ -393,7 +392,7 @@ std::optional<StoreBodyPanelling> conformingStoreBody(const geometry::TriMesh& b
       fixed.push_back(std::move(st));
     }
   }
-  fixed.push_back({std::vector<double>(static_cast<std::size_t>(na), x_lo), -1, -1, true});
+  fixed.push_back({std::vector<double>(static_cast<std::size_t>(na), x_lo), -1, -1});
   auto meanX = [](const Fixed& f) {
     double s = 0.0;
     for (double x : f.x) s += x;
