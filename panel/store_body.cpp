@@ -304,7 +304,8 @@ std::optional<StoreBodyPanelling> conformingStoreBody(const geometry::TriMesh& b
       const double x = x_lo + Lb * 0.5 * (1.0 - std::cos(kPi * s / kN));
       Eigen::Vector3d p;
       if (!sideNode(x, phi[0], p))
-        return no(fmt::format("the ray from the axis at {:.4f} m along it (azimuth {:.1f} deg) meets no "
+        return no(fmt::format("the ray from the axis at x = {:.4f} m (store axes, from the CG; azimuth {:.1f} "
+                              "deg) meets no "
                               "triangle: the body does not surround its axis there",
                               x, phi[0] * 180.0 / kPi));
       tx.push_back(x);
@@ -340,7 +341,8 @@ std::optional<StoreBodyPanelling> conformingStoreBody(const geometry::TriMesh& b
       const Eigen::Vector3d p = body.V.row(static_cast<Eigen::Index>(at)).transpose();
       const bool out = rv[at] > interpolate(tx, tr, xv[at]);
       return no(fmt::format(
-          "not a body of revolution about the store axis: a vertex at {:.4f} m along the axis, azimuth {:.1f} deg, "
+          "not a body of revolution about the store axis: a vertex at x = {:.4f} m (store axes, from the CG), "
+          "azimuth {:.1f} deg, "
           "lies at {:.4f} m from the axis where the body's meridian is at {:.4f} m ({:.4f} m, above {:.2f} of its "
           "largest radius {:.4f} m){}",
           xv[at], ax.phiOf(p) * 180.0 / kPi, rv[at], interpolate(tx, tr, xv[at]), worst,
@@ -426,8 +428,7 @@ std::optional<StoreBodyPanelling> conformingStoreBody(const geometry::TriMesh& b
       const double f = (xAtArc(La + u * (Lbb - La)) - xa) / (xb - xa);
       Station s;
       s.x.resize(static_cast<std::size_t>(na));
-      for (int j = 0; j < na; ++j)
-        s.x[static_cast<std::size_t>(j)] = A.x[static_cast<std::size_t>(j)] + f * (B.x[static_cast<std::size_t>(j)] - A.x[static_cast<std::size_t>(j)]);
+      for (std::size_t j = 0; j < static_cast<std::size_t>(na); ++j) s.x[j] = A.x[j] + f * (B.x[j] - A.x[j]);
       stations.push_back(std::move(s));
     }
   }
@@ -451,7 +452,8 @@ std::optional<StoreBodyPanelling> conformingStoreBody(const geometry::TriMesh& b
       Eigen::Vector3d p;
       const double x = stations[i].x[static_cast<std::size_t>(j)];
       if (!sideNode(x, phi[static_cast<std::size_t>(j)], p))
-        return no(fmt::format("the ray from the axis at {:.4f} m along it (azimuth {:.1f} deg) meets no triangle",
+        return no(fmt::format("the ray from the axis at x = {:.4f} m (store axes, from the CG; azimuth {:.1f} "
+                              "deg) meets no triangle",
                               x, phi[static_cast<std::size_t>(j)] * 180.0 / kPi));
       ids[static_cast<std::size_t>(j)] = bld.node(p);
     }
@@ -470,7 +472,8 @@ std::optional<StoreBodyPanelling> conformingStoreBody(const geometry::TriMesh& b
       std::vector<int> ids(static_cast<std::size_t>(na));
       for (int j = 0; j < na; ++j) {
         const double r = ax.radialPart(bld.nodes[static_cast<std::size_t>(corner[static_cast<std::size_t>(j)])]).norm();
-        ids[static_cast<std::size_t>(j)] = bld.node(ax.point(x_end, r * (1.0 - static_cast<double>(m) / nb), phi[static_cast<std::size_t>(j)]));
+        const double rm = r * (1.0 - static_cast<double>(m) / nb);
+        ids[static_cast<std::size_t>(j)] = bld.node(ax.point(x_end, rm, phi[static_cast<std::size_t>(j)]));
       }
       caps.push_back(std::move(ids));
     }

@@ -330,22 +330,46 @@ TEST(StoreBody, ABoxBodyFallsBackToTheGeneralRemesherWithAWarning) {
 }
 
 TEST(StoreBody, FinsFusedWithTheBodyAreNamedInTheWarning) {
-  // The body and its fins as ONE connected surface (a fin's root vertices welded to the
-  // body's: the "fin fused to the body" of the README's known limitations). Sheet mode finds
-  // no fin piece; the conforming body refuses it, naming a fused fin as the likely cause.
+  // The body and its fins as ONE closed, manifold surface (the "fin fused to the body" of the
+  // README's known limitations): the synthetic body's vertex lines at 45 deg + k 90 deg pulled
+  // out to 0.4 m from the axis between 2.0 and 2.7 m from the nose, four thin fins made of
+  // the body's own triangles (about 0.026 m thick at the root, sharp at the tip). Sheet mode
+  // finds no fin piece; the conforming body refuses it, naming a fused fin as the likely
+  // cause, and the mutual mode panels it thick with the general remesher, with the warning.
   const Profile p;
-  const Slab s;
-  const auto parts = syntheticStore(p, s);
-  geometry::TriMesh fused = concatenate({parts[0].mesh, parts[1].mesh});
-  // One face of each fin takes a body vertex (of the nose's first ring): one piece.
-  const Eigen::Index fin_faces = parts[1].mesh.F.rows() / 4;
-  for (int k = 0; k < 4; ++k) fused.F(parts[0].mesh.F.rows() + k * fin_faces, 0) = 1;
+  geometry::TriMesh fused = revolutionMesh(p);
+  int pulled = 0;
+  for (Eigen::Index i = 0; i < fused.V.rows(); ++i) {
+    const Eigen::Vector3d v = fused.V.row(i).transpose();
+    const double x = p.cg_from_nose - v.x(), r = std::hypot(v.y(), v.z());
+    if (x < 2.0 || x > 2.7 || r < 1e-9) continue;
+    const double phi_deg = std::atan2(v.y(), -v.z()) * 180.0 / kPi;
+    if (std::abs(std::remainder(phi_deg - 45.0, 90.0)) > 1e-6) continue;
+    fused.V.row(i) = (v * (0.4 / r)).transpose().eval();
+    fused.V(i, 0) = v.x();
+    ++pulled;
+  }
+  ASSERT_EQ(pulled, 4 * 7);  // the input's rings at 2.0, 2.2 (cylinder) and 2.3 .. 2.7 m (boattail)
   ASSERT_EQ(panel::connectedPieces(fused, 1e-9).size(), 1u);
   std::string why;
   EXPECT_FALSE(panel::conformingStoreBody(fused, "store_body", {}, panel::StoreBodyOptions{}, &why));
+  std::printf("fused fins: %s\n", why.c_str());
   EXPECT_NE(why.find("store body 'store_body'"), std::string::npos) << why;
   EXPECT_NE(why.find("a fin fused with the body"), std::string::npos) << why;
   EXPECT_NE(why.find("separate closed pieces"), std::string::npos) << why;
+  // Through the mutual mode: the warning printed, naming the component, and the store
+  // panelled (thick) by the general remesher as before.
+  MutualOptions mo;
+  mo.store_panel_size_m = 0.15;
+  StorePanellingInfo info;
+  testing::internal::CaptureStderr();
+  const panel::PanelMesh m =
+      panelStoreForMutual({{"store_body", geometry::Role::Store, fused, ""}}, StorePose{}, mo, {}, &info);
+  const std::string err = testing::internal::GetCapturedStderr();
+  EXPECT_FALSE(info.conforming_body);
+  EXPECT_GT(m.panelCount(), 0);
+  EXPECT_NE(err.find("storesep: warning: store body 'store_body'"), std::string::npos) << err;
+  EXPECT_NE(err.find("a fin fused with the body"), std::string::npos) << err;
 }
 
 TEST(StoreBody, AFinOffTheAxisIsNotConformed) {
