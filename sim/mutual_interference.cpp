@@ -43,6 +43,10 @@ MutualOptions readMutualOptions(const core::TomlTable& t) {
   o.coupled.tolerance = t.number("mutual_tolerance", o.coupled.tolerance);
   if (!(o.coupled.tolerance > 0.0 && o.coupled.tolerance < 1e-2))
     t.fail("mutual_tolerance", "must be in (0, 1e-2)");
+  o.coupled.cluster_theta = t.number("mutual_cluster_theta", o.coupled.cluster_theta);
+  if (!(o.coupled.cluster_theta >= 0.0 && o.coupled.cluster_theta <= 0.5))
+    t.fail("mutual_cluster_theta", "must be in [0, 0.5] (cluster radius / distance; 0 = the "
+                                   "assembled coupling blocks; at 0.5 the loads err by 1.6 %)");
   o.store_fins = t.choice("store_fins", {"sheet", "thick"}, "sheet") == "thick" ? StoreFins::Thick : StoreFins::Sheet;
   o.store_fins_loc = t.loc("store_fins");
   return o;

@@ -62,7 +62,12 @@ struct MutualOptions {
   double switch_distance_m = 1.0;
   double handover_m = 0.5;
   double store_panel_size_m = 0.1;
-  panel::CoupledOptions coupled{panel::CoupledMethod::Gmres, 5.0, 1e-8, 200, 50, 0.0};
+  // The coupled solve's options. The GMRES step sums its coupling blocks by the cluster far
+  // field (key mutual_cluster_theta, default panel::kDefaultClusterTheta = 0.15: the store's
+  // increments within 2.5e-4-1e-3 of the assembled blocks', inside their own far-field
+  // error, tests/mutual/cluster_step_test.cpp; 0 = the assembled blocks).
+  panel::CoupledOptions coupled{panel::CoupledMethod::Gmres, 5.0, 1e-8, 200, 50, 0.0,
+                                panel::kDefaultClusterTheta, 2};
   // Where `mode` and `store_panel_size_m` are in the case file (the [interference] table's
   // start when a key is absent), so that an error found later, when the store is panelled,
   // still names the file and line.

@@ -24,6 +24,7 @@ TEST(MutualOptions, DefaultsAreStripMode) {
   EXPECT_EQ(o.handover_m, 0.5);
   EXPECT_EQ(o.store_panel_size_m, 0.1);
   EXPECT_EQ(o.coupled.method, panel::CoupledMethod::Gmres);
+  EXPECT_EQ(o.coupled.cluster_theta, panel::kDefaultClusterTheta);
   EXPECT_EQ(o.store_fins, StoreFins::Sheet);
   EXPECT_NO_THROW(readInterferenceOptions(t));
 }
@@ -32,7 +33,7 @@ TEST(MutualOptions, ReadsEveryKeyAndLeavesTheTableToTheStripReader) {
   const auto d = doc(
       "mode = \"mutual\"\nmutual_switch_distance_m = 2.5\nmutual_handover_m = 0\n"
       "store_panel_size_m = 0.08\nmutual_far_field_factor = 0\nmutual_solver = \"schur\"\n"
-      "mutual_tolerance = 1e-10\nstore_fins = \"thick\"\nstations = 21\n");
+      "mutual_tolerance = 1e-10\nstore_fins = \"thick\"\nstations = 21\nmutual_cluster_theta = 0\n");
   const auto t = d.root().table("interference");
   const MutualOptions o = readMutualOptions(t);
   EXPECT_EQ(o.mode, InterferenceMode::Mutual);
@@ -42,6 +43,7 @@ TEST(MutualOptions, ReadsEveryKeyAndLeavesTheTableToTheStripReader) {
   EXPECT_EQ(o.coupled.far_field_factor, 0.0);
   EXPECT_EQ(o.coupled.method, panel::CoupledMethod::Schur);
   EXPECT_EQ(o.coupled.tolerance, 1e-10);
+  EXPECT_EQ(o.coupled.cluster_theta, 0.0);
   EXPECT_EQ(o.store_fins, StoreFins::Thick);
   EXPECT_EQ(o.store_fins_loc.line, 9);  // where the key is, for the sheets' errors
   // The strip reader finishes the table: the mutual keys were asked for, so no error.
@@ -60,6 +62,8 @@ TEST(MutualOptions, BadValuesNameTheKey) {
       {"mutual_far_field_factor = -2\n", "mutual_far_field_factor"},
       {"mutual_solver = \"lu\"\n", "mutual_solver"},
       {"mutual_tolerance = 0.5\n", "mutual_tolerance"},
+      {"mutual_cluster_theta = -0.1\n", "mutual_cluster_theta"},
+      {"mutual_cluster_theta = 0.9\n", "mutual_cluster_theta"},
       {"store_fins = \"plate\"\n", "store_fins"},
       {"store_fins = 1\n", "store_fins"},
   };
