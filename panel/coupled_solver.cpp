@@ -591,33 +591,13 @@ CoupledSystem::CoupledSystem(const PanelMesh& aircraft, const PanelMesh& store,
     // part. tests/mutual StoreAloneAcrossASharpBaseCorner checks such a corner's loads (a
     // structured mesh there gives no spike with either threshold: the Eglin mesh's did).
     constexpr double kThr = kStencilMinNormalDot;
-    // Nor across a thin sheet attached to the body (a fin's root on its body): the body's mu
-    // jumps there by the sheet's root strength (the potential is discontinuous across the
-    // sheet). Two body panels are on opposite sides of a sheet panel when the segment
-    // between their centroids crosses its plane within half the segment's length of the
-    // panel (the segment passes under the root, by the facets' sagitta). Measured on the
-    // finned body of tests/mutual/thin_store_test.cpp at M 0.95, where the Goethert rule
-    // multiplies the surface velocity's error by 1 / beta^2 = 10: without this cut the
-    // body's near-field normal force fell from 0.29 to 0.04 as the fins were refined.
-    std::vector<PanelGeometry> sheet;
-    for (int p = 0; p < m; ++p)
-      if (store.components[store.component_of_panel[p]].kind == SurfaceKind::ThinOpen) {
-        const int nv = store.isTriangle(p) ? 3 : 4;
-        auto node = [&](int k) -> Eigen::Vector3d { return store.nodes.row(store.panels(p, std::min(k, nv - 1))).transpose(); };
-        sheet.push_back(makePanelGeometry(node(0), node(1), node(2), node(3), nv));
-      }
+    // Nor across a thin sheet attached to the body (a fin's root on its body: the body's mu
+    // jumps there; panel/thin_sheet_forces.h, AttachedSheetCut, shared with panel/solver).
+    std::vector<bool> sheet_mask(m);
+    for (int p = 0; p < m; ++p) sheet_mask[p] = store.components[store.component_of_panel[p]].kind == SurfaceKind::ThinOpen;
+    const detail::AttachedSheetCut cut(store, sheet_mask);
     auto acrossSheet = [&](int p, int q) {
-      if (sheet.empty()) return false;
-      const Eigen::Vector3d cp = im.store_centroid.row(p).transpose(), cq = im.store_centroid.row(q).transpose();
-      const double len = (cq - cp).norm();
-      for (const PanelGeometry& t : sheet) {
-        if ((t.centroid - cp).norm() > t.diameter_m + len) continue;
-        const double sp = (cp - t.centroid).dot(t.normal), sq = (cq - t.centroid).dot(t.normal);
-        if (sp * sq >= 0.0) continue;
-        const Eigen::Vector3d x = cp + sp / (sp - sq) * (cq - cp);
-        if (detail::distanceToPanel(t, x) <= 0.5 * len) return true;
-      }
-      return false;
+      return cut.separates(im.store_centroid.row(p).transpose(), im.store_centroid.row(q).transpose());
     };
     std::vector<std::vector<int>> of_node(store.nodes.rows());
     for (int p = 0; p < m; ++p)

@@ -54,6 +54,7 @@ struct PanelProblem {
   // .second = +1 where the ring runs a -> b (counter-clockwise seen from +n).
   using ThinEdge = detail::ThinEdge;  // panel/thin_sheet_forces.h
   std::vector<ThinEdge> thin_edges;
+  int root_edges = 0;  // of them, sheets' root edges on a thick body (detail::markRootEdges)
 
   // Physical (unstretched) geometry for loads and output.
   Eigen::MatrixX3d centroid_phys, normal_phys;
@@ -443,8 +444,17 @@ PanelSystem::PanelSystem(const PanelMesh& mesh_in, const FlightCondition& fc,
   }
 
   // Neighbours for the surface gradient: panels sharing a node, same component, normals
-  // within ~72 degrees (so a sharp trailing edge, across which mu jumps, is not differenced).
+  // within ~72 degrees (so a sharp trailing edge, across which mu jumps, is not differenced),
+  // and a thick body's panels not across a thin sheet attached to it (a wing's root on its
+  // fuselage, where the body's mu jumps by the root strength: detail::AttachedSheetCut, the
+  // coupled solver's rule for a store's fins).
   {
+    const detail::AttachedSheetCut cut(mesh, pb->thin);
+    auto acrossSheet = [&](int p, int q, bool mirrored) {
+      if (cut.empty() || pb->thin[p]) return false;
+      const Eigen::Vector3d cq = pb->centroid_phys.row(q).transpose();
+      return cut.separates(pb->centroid_phys.row(p).transpose(), mirrored ? mirrorY(cq) : cq);
+    };
     const double extent =
         (mesh.nodes.colwise().maxCoeff() - mesh.nodes.colwise().minCoeff()).norm();
     std::vector<std::vector<int>> panels_of_node(mesh.nodes.rows());
@@ -461,8 +471,8 @@ PanelSystem::PanelSystem(const PanelMesh& mesh_in, const FlightCondition& fc,
         for (int q : panels_of_node[node]) {
           if (mesh.component_of_panel[q] != mesh.component_of_panel[p]) continue;
           const Eigen::Vector3d nq = pb->normal_phys.row(q).transpose();
-          if (q != p && np_.dot(nq) > 0.3) nb.emplace_back(q, false);
-          if (on_plane && np_.dot(mirrorY(nq)) > 0.3) nb.emplace_back(q, true);
+          if (q != p && np_.dot(nq) > 0.3 && !acrossSheet(p, q, false)) nb.emplace_back(q, false);
+          if (on_plane && np_.dot(mirrorY(nq)) > 0.3 && !acrossSheet(p, q, true)) nb.emplace_back(q, true);
         }
       }
       std::sort(nb.begin(), nb.end());
@@ -480,7 +490,7 @@ PanelSystem::PanelSystem(const PanelMesh& mesh_in, const FlightCondition& fc,
             const bool m = mq != mr;
             if (r == p && !m) continue;
             const Eigen::Vector3d nr = pb->normal_phys.row(r).transpose();
-            if (pb->normal_phys.row(p).dot(m ? mirrorY(nr) : nr) > 0.3) w.emplace_back(r, m);
+            if (pb->normal_phys.row(p).dot(m ? mirrorY(nr) : nr) > 0.3 && !acrossSheet(p, r, m)) w.emplace_back(r, m);
           }
         std::sort(w.begin(), w.end());
         w.erase(std::unique(w.begin(), w.end()), w.end());
@@ -493,6 +503,15 @@ PanelSystem::PanelSystem(const PanelMesh& mesh_in, const FlightCondition& fc,
   // Thin-sheet edges for the Kutta-Joukowski loads (panel/thin_sheet_forces.h says which
   // edges are left out and why).
   pb->thin_edges = detail::thinSheetEdges(mesh, pb->thin, pb->symmetric);
+  // A sheet's root edge on a thick body (a wing's root on its fuselage) takes its velocity
+  // just off the body, inside the sheet: on the body's surface a kernel returns either
+  // side's value by round-off (detail::markRootEdges; as the coupled solver does for a
+  // store's fins).
+  {
+    std::vector<bool> thick(n);
+    for (int p = 0; p < n; ++p) thick[p] = !pb->thin[p];
+    pb->root_edges = detail::markRootEdges(pb->thin_edges, mesh, thick);
+  }
 
   // Source strengths per unit speed: sigma = dphi/dn = V_n,total - V_inf.n, with V_n,total
   // = 0 on a solid wall, -MFR |V_inf| on an inlet face (flow into the face) and V_inf.n on
@@ -1096,6 +1115,17 @@ std::vector<Loads> FlowSolution::componentLoads(const ReferenceGeometry& ref) co
     l.Cn = l.moment_Nm.z() / (qs * ref.span_m);
   }
   return loads;
+}
+
+std::vector<ThinSegmentLoad> FlowSolution::thinSegmentLoads() const {
+  const PanelProblem& pb = *problem_;
+  const Eigen::MatrixX3d force = thinEdgeForces(pb, mu_, sigma_, wake_mu_, freestream_mps_);
+  std::vector<ThinSegmentLoad> out(pb.thin_edges.size());
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    const auto& e = pb.thin_edges[k];
+    out[k] = {e.a, e.b, force.row(static_cast<int>(k)).transpose(), (e.probe_offset.array() != 0.0).any()};
+  }
+  return out;
 }
 
 Loads FlowSolution::totalLoads(const ReferenceGeometry& ref) const {

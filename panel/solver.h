@@ -123,6 +123,17 @@ struct PanelProblem;
 
 class FlowSolution;
 
+// One bound-vortex segment of a thin sheet and its Kutta-Joukowski force (the thin-sheet
+// part of the near-field loads, segment by segment; a half model's modelled half only).
+struct ThinSegmentLoad {
+  Eigen::Vector3d a_m = Eigen::Vector3d::Zero(), b_m = Eigen::Vector3d::Zero();  // aircraft axes
+  Eigen::Vector3d force_N = Eigen::Vector3d::Zero();                             // aircraft axes
+  // A sheet's root edge lying on a thick body (a wing's root on its fuselage): its velocity
+  // is taken just off the body, inside the sheet (panel/thin_sheet_forces.h, markRootEdges),
+  // since on the body's surface the flow side and the body's inside differ.
+  bool root_on_body = false;
+};
+
 // Assembled and factorised system for one mesh and one flight condition (Mach number and
 // free-stream direction; the matrix does not depend on the speed). Throws core::InputError
 // for a degenerate panel, a wrong component (closed flag), Mach >= 1 or sideslip on a half
@@ -185,6 +196,8 @@ class FlowSolution {
 
   std::vector<Loads> componentLoads(const ReferenceGeometry& ref) const;
   Loads totalLoads(const ReferenceGeometry& ref) const;
+  // Every thin-sheet segment's force (the edges componentLoads sums), O(segments x panels).
+  std::vector<ThinSegmentLoad> thinSegmentLoads() const;
 
   const SolveReport& report() const { return report_; }
   const std::vector<std::string>& warnings() const { return warnings_; }

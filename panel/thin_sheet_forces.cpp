@@ -54,6 +54,29 @@ double distanceToPanel(const PanelGeometry& g, const Eigen::Vector3d& p) {
   return std::sqrt(h * h + (inside ? 0.0 : edge_d2));
 }
 
+AttachedSheetCut::AttachedSheetCut(const PanelMesh& mesh, const std::vector<bool>& thin) {
+  for (int p = 0; p < mesh.panelCount(); ++p) {
+    if (!thin[p]) continue;
+    const int nv = mesh.isTriangle(p) ? 3 : 4;
+    auto node = [&](int k) -> Eigen::Vector3d { return mesh.nodes.row(mesh.panels(p, std::min(k, nv - 1))).transpose(); };
+    sheet_.push_back(makePanelGeometry(node(0), node(1), node(2), node(3), nv));
+  }
+}
+
+bool AttachedSheetCut::separates(const Eigen::Vector3d& cp, const Eigen::Vector3d& cq) const {
+  if (sheet_.empty()) return false;
+  const double len = (cq - cp).norm();
+  for (const PanelGeometry& t : sheet_) {
+    const double reach = t.diameter_m + len;
+    if ((t.centroid - cp).squaredNorm() > reach * reach) continue;
+    const double sp = (cp - t.centroid).dot(t.normal), sq = (cq - t.centroid).dot(t.normal);
+    if (sp * sq >= 0.0) continue;
+    const Eigen::Vector3d x = cp + sp / (sp - sq) * (cq - cp);
+    if (distanceToPanel(t, x) <= 0.5 * len) return true;
+  }
+  return false;
+}
+
 int markRootEdges(std::vector<ThinEdge>& edges, const PanelMesh& mesh, const std::vector<bool>& thick) {
   std::vector<PanelGeometry> body;
   for (int p = 0; p < mesh.panelCount(); ++p) {

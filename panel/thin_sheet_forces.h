@@ -57,6 +57,29 @@ int markRootEdges(std::vector<ThinEdge>& edges, const PanelMesh& mesh, const std
 // Distance from p to a flat panel's polygon (on its mean plane, panel/influence.h).
 double distanceToPanel(const PanelGeometry& g, const Eigen::Vector3d& p);
 
+// The surface-gradient stencils of a thick body must not difference across a thin sheet
+// attached to it (a fin's or a wing's root on its body): the body's mu jumps there by the
+// sheet's root strength (the potential is discontinuous across the sheet), and a stencil
+// across the root smears that jump into the body's surface velocity. Two body panels are
+// on opposite sides of a sheet panel when the segment between their centroids crosses its
+// plane within half the segment's length of the panel (the segment passes under the root,
+// by the facets' sagitta). Measured on the finned body of tests/mutual/thin_store_test.cpp
+// at M 0.95, where the Goethert rule multiplies the surface velocity's error by
+// 1 / beta^2 = 10: without this cut the body's near-field normal force fell from 0.29 to
+// 0.04 as the fins were refined. Used by panel/solver (PanelSystem) and
+// panel/coupled_solver (the store's stencils): one rule for both.
+class AttachedSheetCut {
+ public:
+  // The panels p with thin[p], in the mesh's (physical) frame.
+  AttachedSheetCut(const PanelMesh& mesh, const std::vector<bool>& thin);
+  // Whether the segment between centroids cp and cq crosses a sheet panel (as above).
+  bool separates(const Eigen::Vector3d& cp, const Eigen::Vector3d& cq) const;
+  bool empty() const { return sheet_.empty(); }
+
+ private:
+  std::vector<PanelGeometry> sheet_;
+};
+
 struct ThinEdgeFlow {
   Eigen::Vector3d stream_dir = -Eigen::Vector3d::UnitX();  // unit, along V_inf
   double beta = 1.0;                                        // sqrt(1 - M^2)

@@ -6,7 +6,8 @@ add_executable(panel_solver_tests
   body_test.cpp
   wing_test.cpp
   case_test.cpp
-  condition_test.cpp)
+  condition_test.cpp
+  wing_body_junction_test.cpp)
 target_link_libraries(panel_solver_tests PRIVATE storesep::panel GTest::gtest_main storesep_warnings)
 gtest_discover_tests(panel_solver_tests TEST_PREFIX "panel." DISCOVERY_MODE PRE_TEST
   DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
