@@ -52,6 +52,13 @@ std::vector<ThinEdge> thinSheetEdges(const PanelMesh& mesh, const std::vector<bo
 // towards the ring panel's centroid, by 1e-3 of the mid-point's distance to it (inside the
 // root segment's own core, panel/influence.h, where its own velocity is regularised away).
 // Returns how many edges were marked.
+// The root edge's ring carries -mu_root; the body's rings along the same edge carry the
+// body's jump mu_+ - mu_- (its panels on the sheet's +n and -n sides), which should equal
+// mu_root (the potential is continuous round the root). Nothing imposes that: it comes out
+// of the solve, short by the junction's discretisation, and the difference is a free vortex
+// along the root. Measured (tests/panel/solver/wing_body_junction_test.cpp, extrapolated to
+// the root line): the body's jump 0.78, 0.89, 0.96, 0.98 of mu_root at 8, 16, 32, 48 body
+// panels around with the sheet refined alike, first order or better; it is not a missing term.
 int markRootEdges(std::vector<ThinEdge>& edges, const PanelMesh& mesh, const std::vector<bool>& thick);
 
 // Distance from p to a flat panel's polygon (on its mean plane, panel/influence.h).
