@@ -217,6 +217,32 @@ Eigen::Matrix<double, 6, 1> coefficients(const StoreForces& f, double a) {
   return c;
 }
 
+// Thin sheets on a thick body in both solvers: the planar wing-body of
+// tests/panel/solver/wing_body_junction_test.cpp (two of these fins at roll 90) alone gives
+// the same loads from the coupled solver as from panel/solver's FlowSolution, now that both
+// take the root edges' velocity off the body and cut the body's stencils at the roots with
+// the same code (panel/thin_sheet_forces.h). Before panel/solver had either, its CL on this
+// mesh was 4 % low (0.921 against 0.962 at M 0) and carried |Cl| 1e-3 of round-off.
+TEST(FinnedBody, PlanarWingBodyAloneMatchesThePanelSolver) {
+  const PanelMesh wb = finnedBodyMesh(finnedStore(90.0, 8, 6, 2));
+  CoupledOptions co;
+  co.store_wake_length_m = defaultWakeLength(wb);  // PanelSystem's wake for this mesh
+  for (double mach : {0.0, 0.95}) {
+    const FlightCondition fc = condition(mach, 4.0, 60.0);
+    const SheetLoads ref = flowSolutionLoads(wb, fc);
+    CoupledSystem sys(farAircraft(), wb, fc, {}, co);
+    const CoupledSolution c = sys.solveStoreAlone(Eigen::Matrix3d::Identity());
+    const double ef = (c.forces.force_per_q_m2 - ref.force_per_q).norm() / ref.force_per_q.norm();
+    const double em = (c.forces.moment_per_q_m3 - ref.moment_per_q).norm() / ref.moment_per_q.norm();
+    std::printf("planar wing-body alone, M %.2f: coupled vs FlowSolution force %.2e, moment %.2e relative; "
+                "Fz/q %.5f vs %.5f\n", mach, ef, em, c.forces.force_per_q_m2.z(), ref.force_per_q.z());
+    // The same operations in another order: measured 1.2e-15 / 2.0e-15 (force), 2.1e-15 /
+    // 2.3e-15 (moment) at M 0 / 0.95. Held to 1e-10, as the flat wing alone above.
+    EXPECT_LT(ef, 1e-10) << mach;
+    EXPECT_LT(em, 1e-10) << mach;
+  }
+}
+
 TEST(FinnedBody, MeshHasRootsOnTheBodyAndTrailingEdges) {
   const FinnedBodySpec spec = finnedStore(45.0, 8, 6);
   const PanelMesh m = finnedBodyMesh(spec);
