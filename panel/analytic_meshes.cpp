@@ -8,43 +8,15 @@
 #include <string>
 #include <vector>
 
+#include "panel/panel_builder.h"
+
 namespace storesep::panel {
 
 namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-struct Builder {
-  std::vector<Eigen::Vector3d> nodes;
-  std::vector<std::array<int, 4>> panels;
-
-  int node(const Eigen::Vector3d& p) {
-    nodes.push_back(p);
-    return static_cast<int>(nodes.size()) - 1;
-  }
-  // Adds a panel (d < 0: triangle) ordered so its right-hand normal has a positive
-  // component along `outward` (the flow side).
-  int panel(int a, int b, int c, int d, const Eigen::Vector3d& outward) {
-    const Eigen::Vector3d n = d < 0 ? Eigen::Vector3d((nodes[b] - nodes[a]).cross(nodes[c] - nodes[a]))
-                                    : Eigen::Vector3d((nodes[c] - nodes[a]).cross(nodes[d] - nodes[b]));
-    if (n.dot(outward) < 0.0) {
-      if (d < 0) std::swap(b, c);
-      else std::swap(b, d);
-    }
-    panels.push_back({a, b, c, d});
-    return static_cast<int>(panels.size()) - 1;
-  }
-  PanelMesh finish() const {
-    PanelMesh m;
-    m.nodes.resize(static_cast<int>(nodes.size()), 3);
-    for (std::size_t i = 0; i < nodes.size(); ++i) m.nodes.row(static_cast<int>(i)) = nodes[i];
-    m.panels.resize(static_cast<int>(panels.size()), 4);
-    for (std::size_t i = 0; i < panels.size(); ++i)
-      for (int k = 0; k < 4; ++k) m.panels(static_cast<int>(i), k) = panels[i][k];
-    m.component_of_panel.assign(panels.size(), 0);
-    return m;
-  }
-};
+using Builder = detail::PanelBuilder;
 
 }  // namespace
 

@@ -15,6 +15,7 @@
 
 #include "geometry/closest_point.h"
 #include "panel/mid_surface.h"
+#include "panel/panel_builder.h"
 
 namespace storesep::panel {
 
@@ -48,28 +49,7 @@ double interpolate(const std::vector<double>& xs, const std::vector<double>& ys,
   return (1.0 - w) * ys[i - 1] + w * ys[i];
 }
 
-// Builder of panels ordered so that the right-hand normal has a positive component along a
-// given outward direction (as panel/analytic_meshes.cpp's).
-struct Builder {
-  std::vector<Eigen::Vector3d> nodes;
-  std::vector<std::array<int, 4>> panels;
-  int node(const Eigen::Vector3d& p) {
-    nodes.push_back(p);
-    return static_cast<int>(nodes.size()) - 1;
-  }
-  int panel(int a, int b, int c, int d, const Eigen::Vector3d& outward) {
-    const Eigen::Vector3d n = d < 0 ? Eigen::Vector3d((nodes[b] - nodes[a]).cross(nodes[c] - nodes[a]))
-                                    : Eigen::Vector3d((nodes[c] - nodes[a]).cross(nodes[d] - nodes[b]));
-    if (n.dot(outward) < 0.0) {
-      if (d < 0)
-        std::swap(b, c);
-      else
-        std::swap(b, d);
-    }
-    panels.push_back({a, b, c, d});
-    return static_cast<int>(panels.size()) - 1;
-  }
-};
+using Builder = detail::PanelBuilder;
 
 double triArea(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
   return 0.5 * (b - a).cross(c - a).norm();
