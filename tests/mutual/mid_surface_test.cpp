@@ -16,6 +16,7 @@
 #include <gtest/gtest.h>
 
 #include "core/csv.h"
+#include "tests/mutual/test_meshes.h"
 #include "core/error.h"
 #include "geometry/import.h"
 #include "panel/mid_surface.h"
@@ -197,21 +198,7 @@ struct EglinStore {
 };
 
 EglinStore eglinStore() {
-  const fs::path dir = fs::path(STORESEP_SOURCE_DIR) / "models/eglin_wpfs/geometry";
-  geometry::GeometryCase gc;
-  geometry::MeshFileSpec f;
-  f.path = dir / "eglin_store.obj";
-  f.written_as = "eglin_store.obj";
-  f.offset_m = Eigen::Vector3d(1.417, 0, 0);
-  gc.files.push_back(f);
-  for (const auto& [name, pattern] : {std::pair{"store_body", "store_body"}, std::pair{"store_fins", "store_fin*"}}) {
-    geometry::ComponentSpec c;
-    c.name = name;
-    c.pattern = pattern;
-    c.role = geometry::Role::Store;
-    gc.components.push_back(c);
-  }
-  const auto comps = geometry::importGeometry(gc);
+  const auto comps = mutual_test::importEglinStore();
   EglinStore s;
   for (const auto& c : comps) (c.name == "store_body" ? s.body : s.fins) = c.mesh;
   return s;

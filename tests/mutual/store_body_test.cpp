@@ -23,11 +23,13 @@
 #include "panel/mid_surface.h"
 #include "panel/store_body.h"
 #include "sim/mutual_interference.h"
+#include "tests/mutual/test_meshes.h"
 
 namespace storesep::sim {
 namespace {
 
 namespace fs = std::filesystem;
+using mutual_test::setSlabFaces;
 constexpr double kPi = std::numbers::pi;
 
 Eigen::Vector3d radial(double phi) { return Eigen::Vector3d(0.0, std::sin(phi), -std::cos(phi)); }
@@ -109,19 +111,7 @@ geometry::TriMesh slabFin(const Slab& s, const Profile& p, double phi) {
     m.V.row(4 * i + 2) = (te + 0.5 * s.t * en).transpose();
     m.V.row(4 * i + 3) = (le + 0.5 * s.t * en).transpose();
   }
-  std::vector<Eigen::Vector3i> f;
-  for (int i = 0; i + 1 < n; ++i)
-    for (int c = 0; c < 4; ++c) {
-      const int a = 4 * i + c, b = 4 * i + (c + 1) % 4;
-      f.emplace_back(a, b, b + 4);
-      f.emplace_back(a, b + 4, a + 4);
-    }
-  const int l = 4 * (n - 1);
-  for (const Eigen::Vector3i& cap : {Eigen::Vector3i(0, 2, 1), Eigen::Vector3i(0, 3, 2), Eigen::Vector3i(l, l + 1, l + 2),
-                                     Eigen::Vector3i(l, l + 2, l + 3)})
-    f.push_back(cap);
-  m.F.resize(static_cast<Eigen::Index>(f.size()), 3);
-  for (std::size_t k = 0; k < f.size(); ++k) m.F.row(static_cast<Eigen::Index>(k)) = f[k].transpose();
+  setSlabFaces(m, n);
   return m;
 }
 
@@ -387,22 +377,7 @@ TEST(StoreBody, AFinOffTheAxisIsNotConformed) {
 }
 
 // The Eglin store (models/eglin_wpfs/geometry/eglin_store.obj), store axes about the CG.
-std::vector<geometry::Component> eglinStore() {
-  geometry::GeometryCase gc;
-  geometry::MeshFileSpec f;
-  f.path = fs::path(STORESEP_SOURCE_DIR) / "models/eglin_wpfs/geometry/eglin_store.obj";
-  f.written_as = "eglin_store.obj";
-  f.offset_m = Eigen::Vector3d(1.417, 0, 0);
-  gc.files.push_back(f);
-  for (const auto& [name, pattern] : {std::pair{"store_body", "store_body"}, std::pair{"store_fins", "store_fin*"}}) {
-    geometry::ComponentSpec c;
-    c.name = name;
-    c.pattern = pattern;
-    c.role = geometry::Role::Store;
-    gc.components.push_back(c);
-  }
-  return geometry::importGeometry(gc);
-}
+std::vector<geometry::Component> eglinStore() { return mutual_test::importEglinStore(); }
 
 TEST(StoreBody, EglinStoreBodyOnThePublishedProfileWithConformingRoots) {
   const auto store = eglinStore();

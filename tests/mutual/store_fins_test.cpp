@@ -17,11 +17,13 @@
 #include "panel/coupled_solver.h"
 #include "panel/mid_surface.h"
 #include "sim/mutual_interference.h"
+#include "tests/mutual/test_meshes.h"
 
 namespace storesep::sim {
 namespace {
 
 namespace fs = std::filesystem;
+using mutual_test::setSlabFaces;
 
 geometry::TriMesh triangulate(const panel::PanelMesh& m) {
   geometry::TriMesh t;
@@ -48,19 +50,7 @@ geometry::TriMesh slabFin(double y0, double y1, double x_le0, double tan_sweep, 
     m.V.row(4 * i + 2) << x_te, y, 0.5 * t;
     m.V.row(4 * i + 3) << le, y, 0.5 * t;
   }
-  std::vector<Eigen::Vector3i> f;
-  for (int i = 0; i + 1 < n; ++i)
-    for (int c = 0; c < 4; ++c) {
-      const int a = 4 * i + c, b = 4 * i + (c + 1) % 4;
-      f.emplace_back(a, b, b + 4);
-      f.emplace_back(a, b + 4, a + 4);
-    }
-  const int l = 4 * (n - 1);
-  for (const Eigen::Vector3i& cap : {Eigen::Vector3i(0, 2, 1), Eigen::Vector3i(0, 3, 2), Eigen::Vector3i(l, l + 1, l + 2),
-                                     Eigen::Vector3i(l, l + 2, l + 3)})
-    f.push_back(cap);
-  m.F.resize(static_cast<Eigen::Index>(f.size()), 3);
-  for (std::size_t k = 0; k < f.size(); ++k) m.F.row(static_cast<Eigen::Index>(k)) = f[k].transpose();
+  setSlabFaces(m, n);
   return m;
 }
 
